@@ -18,6 +18,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from reefcli.render.camera import Camera
+from reefcli.render.caustics import CausticsTexture
 from reefcli.render.context import (
     load_program,
     release_framebuffers,
@@ -113,9 +114,13 @@ class Renderer:
         self.ctx = ctx
         self.reef = reef
         self.frame_ubo = ctx.buffer(reserve=FRAME_BLOCK_BYTES)
+        self.caustics = CausticsTexture(ctx)
         self.base = load_program(ctx, "base", stages=BASE_STAGES)
         self.base_plain = load_program(ctx, "base", {"BASE_PLAIN": 1},
                                        stages=("VERTEX_SHADER", "FRAGMENT_SHADER"))
+        self.base_fade = load_program(ctx, "base", {"LOD_FADE": 1}, stages=BASE_STAGES)
+        self.base_plain_fade = load_program(ctx, "base", {"BASE_PLAIN": 1, "LOD_FADE": 1},
+                                            stages=("VERTEX_SHADER", "FRAGMENT_SHADER"))
         self._wire = None  # the --wireframe variants, compiled when first asked for
         self.post = load_program(ctx, "post")
         self.background = load_program(ctx, "post", {"BACKGROUND": 1})
@@ -185,7 +190,6 @@ class Renderer:
         if sp is None:
             return
         sp.uniforms(self.capture, True)
-        set_uniforms(self.capture, u_fade=0.0)
         sp.buffers.draw(np.array([b]), moderngl.TRIANGLES, plain=True,
                         vao=sp.buffers.vertex_array(self.capture, plain=True))
 
@@ -211,21 +215,25 @@ class Renderer:
     def bind_frame(self, camera: Camera, t: float, look: Look) -> None:
         self.frame_ubo.write(frame_block(camera, t, look))
         self.frame_ubo.bind_to_uniform_block(0)
+        self.caustics.use()
 
     # -- drawing ------------------------------------------------------------------------------
     def visible_batches(self, camera: Camera) -> np.ndarray:
         return boxes_in_frustum(self.bbox_min, self.bbox_max, camera.frustum_planes())
 
-    def programs(self, wireframe: bool):
-        """(tessellated, plain) base programs, the shader-drawn wireframe variants with
-        ``wireframe`` (include/wireframe.glsl says why not polygon-mode lines)."""
+    def programs(self, wireframe: bool, fade: bool = False):
+        """(tessellated, plain) base programs: with ``fade`` the variants that dither a
+        batch out in the impostor band, with ``wireframe`` the shader-drawn wireframe ones
+        (include/wireframe.glsl says why not polygon-mode lines; they always can fade)."""
         if not wireframe:
-            return self.base, self.base_plain
+            return (self.base_fade, self.base_plain_fade) if fade else (
+                self.base, self.base_plain)
         if self._wire is None:
             gs = ("GEOMETRY_SHADER",)
+            wire = {"WIREFRAME": 1, "LOD_FADE": 1}
             self._wire = (
-                load_program(self.ctx, "base", {"WIREFRAME": 1}, stages=BASE_STAGES + gs),
-                load_program(self.ctx, "base", {"BASE_PLAIN": 1, "WIREFRAME": 1},
+                load_program(self.ctx, "base", wire, stages=BASE_STAGES + gs),
+                load_program(self.ctx, "base", {"BASE_PLAIN": 1, **wire},
                              stages=("VERTEX_SHADER", "FRAGMENT_SHADER", *gs)))
         return self._wire
 
@@ -249,8 +257,8 @@ class Renderer:
         (meshes.rows_to_draw)."""
         import moderngl
 
-        prog_tess, prog_plain = self.programs(look.wireframe)
-        set_uniforms(prog_tess, u_fixed_level=0.0, u_expand=1.0 if expand else 0.0, u_cull=1)
+        for prog in (*self.programs(look.wireframe), *self.programs(look.wireframe, True)):
+            set_uniforms(prog, u_fixed_level=0.0, u_expand=1.0 if expand else 0.0, u_cull=1)
         self.ctx.patch_vertices = 9
         ppm = camera.projection()[1, 1] * camera.height / 2.0
         eye = camera.position
@@ -266,6 +274,7 @@ class Renderer:
                 continue
             for value in np.unique(fades[mine]).tolist():
                 group = mine[fades[mine] == value]
+                prog_tess, prog_plain = self.programs(look.wireframe, value > 0.0)
                 rows = buffers.rows_of(group)
                 inside, big = rows_to_draw(g, rows, planes, eye, ppm,
                                            sp.height_max if expand else 0.0,
@@ -348,10 +357,6 @@ class Renderer:
         prims = {}
         passes = {} if profile else None
 
-        if self.terrain is not None:
-            with _counting(ctx, prims, "terrain", passes):
-                self.terrain.draw(look.wireframe)
-
         drawn = np.flatnonzero(visible & (fade < 1.0)) if fade is not None else \
             np.flatnonzero(visible)
         impostor_only = int((visible & (fade >= 1.0)).sum()) if fade is not None else 0
@@ -370,6 +375,15 @@ class Renderer:
             self.tips.cull(camera)
             with _counting(ctx, prims, "tips", passes):
                 self.tips.draw(camera, t, look)
+        # The seabed after the sealife on it: its pixels under them fail the early depth
+        # test instead of being shaded and then overdrawn.
+        if self.terrain is not None:
+            ctx.wireframe = False
+            ctx.enable_only(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
+            self.bind_frame(camera, t, look)
+            with _counting(ctx, prims, "terrain", passes):
+                self.terrain.draw(look.wireframe)
+            ctx.wireframe = look.wireframe
         impostors_drawn = 0
         if use_impostors:
             with _counting(ctx, prims, "impostors", passes):
@@ -481,7 +495,8 @@ class Renderer:
             release_framebuffers(self.ctx, *targets)
         for obj in (self.empty_vao, self.snow_vao, self.background_vao, self.rays_vao,
                     self.rays, self.base, self.post,
-                    self.base_plain, self.background, self.snow, self.frame_ubo,
+                    self.base_plain, self.base_fade, self.base_plain_fade, self.background,
+                    self.snow, self.frame_ubo, self.caustics,
                     *(self._wire or ())):
             obj.release()
 

@@ -23,7 +23,7 @@ class SpeciesGeometry:
 
     sid: str
     vertices: np.ndarray  # (V, 14) f32, all variants
-    patches: np.ndarray  # (T, 9) u32, local to each variant's vertices
+    patches: np.ndarray  # (T, 9) u32, local to each variant's vertices (u16 on the GPU)
     variant_first_patch: np.ndarray  # (k+1,) offsets into patches
     variant_first_vertex: np.ndarray  # (k+1,) offsets into vertices
     instances: np.ndarray  # (n, 5) f32, in draw order
@@ -148,10 +148,15 @@ class SpeciesBuffers:
     def __init__(self, ctx, geom: SpeciesGeometry, program, plain_program):
         self.geom = geom
         self.vbo = ctx.buffer(geom.vertices.tobytes() or bytes(56))
-        self.ibo = ctx.buffer(geom.patches.tobytes() or bytes(36))
+        # Indices are local to a variant (the commands' base vertex adds its first vertex),
+        # so 16 bits hold them unless one variant has 65,535 vertices or more.
+        small = not len(geom.patches) or int(geom.patches.max()) < 0xFFFF
+        self.index_bytes = 2 if small else 4
+        patches = geom.patches.astype(np.uint16 if small else np.uint32)
+        self.ibo = ctx.buffer(patches.tobytes() or bytes(9 * self.index_bytes))
         # The patches' first three indices are the triangle: the plain path's index buffer.
-        self.tri_ibo = ctx.buffer(np.ascontiguousarray(geom.patches[:, :3]).tobytes()
-                                  or bytes(12))
+        self.tri_ibo = ctx.buffer(np.ascontiguousarray(patches[:, :3]).tobytes()
+                                  or bytes(3 * self.index_bytes))
         self.inst = ctx.buffer(geom.instances.tobytes() or bytes(20))
         self.indirect = ctx.buffer(reserve=max(len(geom.commands), 1) * COMMAND_UINTS * 4,
                                    dynamic=True)
@@ -176,7 +181,8 @@ class SpeciesBuffers:
             inst = self.frame_rows if per_frame else self.inst
             self._vaos[key] = self.ctx.vertex_array(
                 program, [(self.vbo, *attrs), (inst, "4f 1f/i", "in_inst", "in_yaw")],
-                index_buffer=self.tri_ibo if plain else self.ibo, index_element_size=4)
+                index_buffer=self.tri_ibo if plain else self.ibo,
+                index_element_size=self.index_bytes)
         return self._vaos[key]
 
     def rows_of(self, batches: np.ndarray) -> np.ndarray:

@@ -10,12 +10,19 @@ uniform vec2 u_albedo_repeat;
 uniform vec3 u_color;        // linear tint multiplied in (1 with a baked albedo map)
 uniform float u_roughness;
 uniform float u_geom_normal; // share of the faceted normal (shows displaced spines)
-uniform float u_fade;        // > 0: in the impostor cross-fade band, drop this share
+#ifdef LOD_FADE
+uniform float u_fade;        // in the impostor cross-fade band: drop this share of pixels
+#endif
 
 // pos, normal: world; uv: shading uv; level: tessellation factor; height: displacement / max.
 // With CAPTURE_ALBEDO (the impostor bake) the unlit linear albedo is written instead.
 vec4 base_material(vec3 pos, vec3 normal, vec2 uv, float level, float height) {
+#ifdef LOD_FADE
+    // Only the fading batches' programs have the discard: a shader that may discard loses
+    // the early depth test on some drivers (llvmpipe among them), and overdraw is paid in
+    // full.
     if (lod_dither(gl_FragCoord.xy) < u_fade) discard;
+#endif
     vec3 n = normalize(normal);
     vec3 g = normalize(cross(dFdx(pos), dFdy(pos)));
     if (dot(g, n) < 0.0) g = -g;
