@@ -1,6 +1,7 @@
 // Full-screen passes. With BACKGROUND defined: the open water along each view ray, drawn
-// first into the HDR target behind everything. With GOD_RAYS: the sunlight shafts scattered
-// in the water (from the surface ripples focusing light), at half resolution (they are soft).
+// into the HDR target behind everything (after the scene, where nothing covers the far
+// plane). With GOD_RAYS: the sunlight shafts scattered in the water (from the surface
+// ripples focusing light), at half resolution (they are soft).
 // Without either: the last pass, adding the shafts (bilinear), then exposure, white balance,
 // tone map and sRGB; it reads the linear HDR colour and the depth buffer of the scene.
 #include "frame.glsl"
@@ -21,7 +22,13 @@ void main() {
     // One triangle covering the screen.
     vec2 p = vec2(gl_VertexID == 1 ? 3.0 : -1.0, gl_VertexID == 2 ? 3.0 : -1.0);
     v_ndc = p;
+#ifdef BACKGROUND
+    // On the far plane: drawn after the scene with the depth test <=, it fills only the
+    // pixels nothing covered (the others fail the early depth test, unshaded).
+    gl_Position = vec4(p, 1.0, 1.0);
+#else
     gl_Position = vec4(p, 0.0, 1.0);
+#endif
 }
 #endif
 

@@ -348,14 +348,9 @@ class Renderer:
         ctx.viewport = (0, 0, *size)
         fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
         self.bind_frame(camera, t, look)
-        # Open water first, behind everything (no depth written), so that marine snow and
-        # god rays show against it too.
-        ctx.enable_only(moderngl.NOTHING)
-        set_uniforms(self.background, u_far=camera.far, u_inv_view_proj=_inverse_vp(camera))
-        self.background_vao.render(moderngl.TRIANGLES, vertices=3)
-        ctx.enable_only(moderngl.DEPTH_TEST | moderngl.CULL_FACE)  # closed meshes: back faces
         prims = {}
         passes = {} if profile else None
+        ctx.enable_only(moderngl.DEPTH_TEST | moderngl.CULL_FACE)  # closed meshes: back faces
 
         drawn = np.flatnonzero(visible & (fade < 1.0)) if fade is not None else \
             np.flatnonzero(visible)
@@ -391,13 +386,25 @@ class Renderer:
                                                       fade=fade)
         ctx.wireframe = False
         self.bind_frame(camera, t, look)
+        # Open water behind everything, where no surface is (the far plane's depth passes <=
+        # only on the cleared pixels; nothing written), before the marine snow blends over it.
+        ctx.enable_only(moderngl.DEPTH_TEST)
+        ctx.depth_func = "<="
+        fbo.depth_mask = False
+        with _timing(ctx, passes, "water"):
+            set_uniforms(self.background, u_far=camera.far,
+                         u_inv_view_proj=_inverse_vp(camera))
+            self.background_vao.render(moderngl.TRIANGLES, vertices=3)
+        fbo.depth_mask = True
+        ctx.depth_func = "<"
         if look.snow and not look.wireframe:
             ctx.enable_only(moderngl.DEPTH_TEST | moderngl.BLEND | moderngl.PROGRAM_POINT_SIZE)
             ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA
             fbo.depth_mask = False
             set_uniforms(self.snow, u_box=SNOW_BOX_M, u_flake_m=0.004,
                          u_drift=(0.05, 0.02, -0.01))
-            self.snow_vao.render(moderngl.POINTS, vertices=self.snow_flakes)
+            with _timing(ctx, passes, "snow"):
+                self.snow_vao.render(moderngl.POINTS, vertices=self.snow_flakes)
             fbo.depth_mask = True
 
         ctx.enable_only(moderngl.NOTHING)
@@ -406,13 +413,15 @@ class Renderer:
             rays_fbo.use()
             set_uniforms(self.rays, u_depth_tex=5, u_far=camera.far,
                          u_inv_view_proj=_inverse_vp(camera))
-            self.rays_vao.render(moderngl.TRIANGLES, vertices=3)
+            with _timing(ctx, passes, "god_rays"):
+                self.rays_vao.render(moderngl.TRIANGLES, vertices=3)
         out.use()
         hdr.use(4)
         rays.use(6)
         white = look.white_gains(-camera.position[2]) if look.fog else (1.0, 1.0, 1.0)
         set_uniforms(self.post, u_hdr=4, u_rays=6, u_exposure=EXPOSURE, u_white=white)
-        self.empty_vao.render(moderngl.TRIANGLES, vertices=3)
+        with _timing(ctx, passes, "tone_map"):
+            self.empty_vao.render(moderngl.TRIANGLES, vertices=3)
         cpu_ms = (time.perf_counter() - t0) * 1e3
         if timer is not None:
             timer.mglo.end()
@@ -510,6 +519,24 @@ def _query(ctx, **kind):
         return ctx.query(**kind)
     except Exception:  # a driver without timer queries: reported as unavailable
         return None
+
+
+class _timing:
+    """With ``times`` (a profiled frame), the wall time of the draws inside to glFinish in
+    ``times[name]`` (ms); without, nothing."""
+
+    def __init__(self, ctx, times: dict | None, name: str):
+        self.ctx, self.times, self.name = ctx, times, name
+
+    def __enter__(self):
+        if self.times is not None:
+            self.ctx.finish()
+            self.t = time.perf_counter()
+
+    def __exit__(self, *exc):
+        if self.times is not None:
+            self.ctx.finish()
+            self.times[self.name] = (time.perf_counter() - self.t) * 1e3
 
 
 class _counting:
