@@ -29,6 +29,9 @@ def runner():
     return CliRunner()
 
 
+_GL: dict = {}  # the session's context, once a test asked for it
+
+
 @pytest.fixture(scope="session")
 def gl_ctx():
     """One headless OpenGL 4.3+ context for the GL tests (EGL: Mesa llvmpipe or a GPU)."""
@@ -38,8 +41,27 @@ def gl_ctx():
         ctx = moderngl.create_context(standalone=True, backend="egl", require=430)
     except Exception as exc:  # no EGL / no GL 4.3 driver on this machine
         pytest.skip(f"no headless OpenGL 4.3 context through EGL: {exc}")
+    _GL["ctx"] = ctx
     yield ctx
+    _GL.clear()
     ctx.release()
+
+
+@pytest.fixture(autouse=True)
+def _gl_current(request):
+    """The session's GL context is current again after every test, and a test that used it
+    leaves no GL error behind. A command run in-process (`reefcli render`) makes its own
+    context current and releases it; the GL calls after it (the next test, a module
+    fixture's teardown) must go to this one. GL errors stick until read, so an unchecked one
+    would fail whichever test reads next."""
+    yield
+    ctx = _GL.get("ctx")
+    if ctx is None:
+        return
+    ctx.__enter__()  # make it current (glcontext keeps the previous one; never restored)
+    if "gl_ctx" in request.fixturenames:
+        error = ctx.error
+        assert error == "GL_NO_ERROR", f"{request.node.name} left {error}"
 
 
 @pytest.fixture(scope="session")

@@ -10,6 +10,7 @@ driver's log names source string k; the error message maps k back to the file.
 
 from __future__ import annotations
 
+import contextlib
 import re
 from pathlib import Path
 
@@ -38,6 +39,17 @@ def create_context(require: int = 430):
     except Exception as exc:  # moderngl raises plain Exception subclasses per backend
         raise ReefError(f"no OpenGL {require // 100}.{require % 100 // 10} context through "
                         f"EGL ({exc}); install Mesa (llvmpipe) or a GPU driver") from None
+
+
+@contextlib.contextmanager
+def headless_context(require: int = 430):
+    """create_context() for one job (a command): released on the way out, with every object
+    in it, so a caller that runs several jobs in one process does not collect contexts."""
+    ctx = create_context(require)
+    try:
+        yield ctx
+    finally:
+        ctx.release()
 
 
 def shader_path(name: str) -> Path:

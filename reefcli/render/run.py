@@ -72,7 +72,7 @@ def resolve_camera(args: RenderArgs, reef, width: int, height: int, far: float):
 
 
 def run(args: RenderArgs, report: Reporter) -> dict:
-    from reefcli.render.context import create_context
+    from reefcli.render.context import headless_context
     from reefcli.render.frame import Renderer
     from reefcli.render.look import Look
     from reefcli.render.scene import load_reef
@@ -86,22 +86,22 @@ def run(args: RenderArgs, report: Reporter) -> dict:
     name, camera = resolve_camera(args, reef, width, height, visibility_m(look))
     load_s = time.perf_counter() - t0
     t = time.perf_counter()
-    ctx = create_context()
-    renderer = Renderer(ctx, reef)
-    upload_s = time.perf_counter() - t
-    frame = renderer.render(camera, args.time, look, expand=not args.no_expand)
-    error = ctx.error
-    if error != "GL_NO_ERROR":
-        raise ReefError(f"render: the GL driver reported {error}")
+    with headless_context() as ctx:
+        renderer = Renderer(ctx, reef)
+        upload_s = time.perf_counter() - t
+        frame = renderer.render(camera, args.time, look, expand=not args.no_expand)
+        error = ctx.error
+        if error != "GL_NO_ERROR":
+            raise ReefError(f"render: the GL driver reported {error}")
+        gpu_bytes = renderer.gpu_bytes()
     write_png(args.out, frame.image)
     stats = {**frame.stats, "view": name,
              "camera": {"position": list(camera.position), "yaw": camera.yaw,
                         "pitch": camera.pitch, "fov": camera.fov, "far": camera.far},
-             "time_s": args.time, "gpu_bytes": renderer.gpu_bytes(),
+             "time_s": args.time, "gpu_bytes": gpu_bytes,
              "load_s": load_s, "upload_s": upload_s}
     if args.stats:
         write_text(args.stats, json.dumps(stats, indent=2) + "\n")
-    renderer.release()
     return {"out": str(args.out), **stats}
 
 

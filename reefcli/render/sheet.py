@@ -103,15 +103,15 @@ def make_sheet(ctx, reef: ReefData, size: int) -> np.ndarray:
 
 def run_sheet(work: Path, out: Path, cell: int, report) -> dict:
     from reefcli.errors import ReefError
-    from reefcli.render.context import create_context
+    from reefcli.render.context import headless_context
     from reefcli.render.run import write_png
     from reefcli.render.scene import load_reef
 
     reef = load_reef(work)
-    ctx = create_context()
-    image = make_sheet(ctx, reef, int(cell))
-    if ctx.error != "GL_NO_ERROR":
-        raise ReefError(f"sheet: the GL driver reported {ctx.error}")
+    with headless_context() as ctx:
+        image = make_sheet(ctx, reef, int(cell))
+        if ctx.error != "GL_NO_ERROR":
+            raise ReefError(f"sheet: the GL driver reported {ctx.error}")
     write_png(out, image)
     rows = (image.shape[0] - LABEL_PX) // (cell + LABEL_PX)
     return {"out": str(out), "species": rows, "size": [image.shape[1], image.shape[0]],
