@@ -179,25 +179,31 @@ class ImpostorPass:
         used = int(self.baked.sum())
         self._grow(-(-(used + len(todo)) // self.columns))
         side = self.tile * self.supersample
-        ctx.disable(ctx.CULL_FACE)  # the far pass needs the back faces
+        ctx.enable(ctx.CULL_FACE)
         for b in todo:
             # Near surfaces with colour, then the far surfaces' depth (depth test reversed):
-            # together the depth range each frame texel's geometry spans.
-            for fbo, depth, func in ((self.scratch, 1.0, "<"), (self.scratch_far, 0.0, ">")):
+            # together the depth range each frame texel's geometry spans. The meshes are
+            # closed, so the near pass needs only the front faces and the far pass only the
+            # back ones: each pass culls the other half before it is rasterised.
+            for fbo, depth, func, cull in ((self.scratch, 1.0, "<", "back"),
+                                           (self.scratch_far, 0.0, ">", "front")):
                 fbo.use()
                 fbo.viewport = (0, 0, *fbo.size)
                 fbo.clear(0.0, 0.0, 0.0, 0.0, depth=depth)
                 ctx.enable(ctx.DEPTH_TEST)
                 ctx.depth_func = func
+                ctx.cull_face = cull
                 for k, basis in enumerate(self.bases):
                     i, j = k % self.grid, k // self.grid
                     fbo.viewport = (i * side, j * side, side, side)
                     self.draw_batch(b, octahedral.frame_view_projection(
                         basis, self.centres[b], self.radii[b]))
             ctx.depth_func = "<"
+            ctx.cull_face = "back"
             self._bake_texels(b, used)
             self.slot[b] = used
             used += 1
+        ctx.disable(ctx.CULL_FACE)  # as before the bake (the quads' draw does not cull)
         if previous is not None:
             previous.use()
         return len(todo)
