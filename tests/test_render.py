@@ -104,6 +104,9 @@ PROGRAMS = [
                   "FRAGMENT_SHADER")),
     ("base", {"BASE_PLAIN": 1}, ("VERTEX_SHADER", "FRAGMENT_SHADER")),
     ("base", {"BASE_PLAIN": 1, "CAPTURE_ALBEDO": 1}, ("VERTEX_SHADER", "FRAGMENT_SHADER")),
+    ("base", {"LOD_FADE": 1}, ("VERTEX_SHADER", "TESS_CONTROL_SHADER",
+                               "TESS_EVALUATION_SHADER", "FRAGMENT_SHADER")),
+    ("base", {"BASE_PLAIN": 1, "LOD_FADE": 1}, ("VERTEX_SHADER", "FRAGMENT_SHADER")),
     ("base", {"EXPAND_CAPTURE": 1}, ("VERTEX_SHADER", "TESS_CONTROL_SHADER",
                                      "TESS_EVALUATION_SHADER", "GEOMETRY_SHADER")),
     ("base", {"WIREFRAME": 1}, ("VERTEX_SHADER", "TESS_CONTROL_SHADER",
@@ -113,7 +116,8 @@ PROGRAMS = [
     ("terrain", {}, ("VERTEX_SHADER", "TESS_CONTROL_SHADER", "TESS_EVALUATION_SHADER",
                      "FRAGMENT_SHADER")),
     ("terrain", {"WIREFRAME": 1}, None),
-    ("expand", {}, None), ("mesh", {}, None), ("snow", {}, None),
+    ("expand", {}, None), ("mesh", {}, None), ("snow", {}, None), ("caustics_bake", {
+        "SIZE": 16, "LAYERS": 4}, None),
     ("post", {}, None), ("post", {"BACKGROUND": 1}, None), ("post", {"GOD_RAYS": 1}, None),
 ]
 
@@ -126,7 +130,7 @@ def test_programs_compile_and_link(gl_ctx, name, defines, stages):
     from reefcli.render.context import load_program
 
     prog = load_program(gl_ctx, name, defines, stages=stages)
-    if name == "expand":
+    if name in ("expand", "caustics_bake"):
         assert isinstance(prog, moderngl.ComputeShader)
     else:
         assert isinstance(prog, moderngl.Program)
@@ -491,6 +495,37 @@ def test_far_batches_become_impostors(gl_ctx, renderer, reef):
     assert gl_ctx.error == "GL_NO_ERROR"
     assert frame.stats["impostors_drawn"] > 0
     assert frame.stats["batches_impostor_only"] + frame.stats["batches_fading"] > 0
+
+
+def test_fading_batches_drop_their_share_of_mesh_pixels(gl_ctx, renderer, reef):
+    """Batches in the impostor band are drawn with the dithering program (the others without
+    a discard, for the early depth test): a fade f keeps 1 - f of their pixels, at the same
+    screen positions for every mesh, so the reef's coverage shrinks by exactly that share."""
+    import moderngl
+
+    size = (320, 240)
+    camera = reef_camera(reef, size=size, back=1.5)
+    look = Look()
+    drawn = np.flatnonzero(renderer.visible_batches(camera))
+    fbo = gl_ctx.framebuffer([gl_ctx.texture(size, 4)], gl_ctx.depth_texture(size))
+
+    def coverage(f: float) -> int:
+        fbo.use()
+        fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
+        renderer.bind_frame(camera, 0.0, look)
+        gl_ctx.enable_only(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
+        fade = np.zeros(len(renderer.batch_species))
+        fade[drawn] = f
+        renderer.draw_base(drawn, True, camera, look, fade)
+        alpha = np.frombuffer(fbo.read(components=4), np.uint8)[3::4]
+        return int((alpha > 0).sum())
+
+    full, half, quarter = coverage(0.0), coverage(0.5), coverage(0.25)
+    assert gl_ctx.error == "GL_NO_ERROR"
+    assert full > 2000
+    assert half / full == pytest.approx(0.5, abs=0.03)
+    assert quarter / full == pytest.approx(0.75, abs=0.03)
+    fbo.release()
 
 
 # -- views and commands ---------------------------------------------------------------------------
