@@ -5,7 +5,8 @@
 // quaternion and scale and sways it gently by its phase and the frame time; the fragment
 // shader shades with the reef's underwater lighting (lighting.glsl).
 //
-// Defines: LODS.
+// Defines: LODS; CAPTURE_ALBEDO for the impostor capture (TipPass.draw_range): the unlit
+// linear albedo, as base.glsl's capture writes it.
 
 #include "../tips_common.glsl"
 
@@ -67,6 +68,10 @@ void main() {
     vec3 n = normalize(gl_FrontFacing ? v_normal : -v_normal);
     // A little darker towards the base, where neighbours shade it.
     vec3 albedo = tip_color[v_type].rgb * mix(0.7, 1.0, v_height);
+#ifdef CAPTURE_ALBEDO
+    f_color = vec4(albedo, 1.0);
+    return;
+#endif
     if (u_modes.x == 1) albedo = lod_color(float(u_lod));
     if (u_modes.y == 1) {
         f_color = vec4(u_modes.x == 1 ? albedo : vec3(0.85), 1.0);

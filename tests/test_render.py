@@ -503,6 +503,8 @@ def test_fading_batches_drop_their_share_of_mesh_pixels(gl_ctx, renderer, reef):
     screen positions for every mesh, so the reef's coverage shrinks by exactly that share."""
     import moderngl
 
+    from reefcli.render.context import release_framebuffers
+
     size = (320, 240)
     camera = reef_camera(reef, size=size, back=1.5)
     look = Look()
@@ -525,7 +527,50 @@ def test_fading_batches_drop_their_share_of_mesh_pixels(gl_ctx, renderer, reef):
     assert full > 2000
     assert half / full == pytest.approx(0.5, abs=0.03)
     assert quarter / full == pytest.approx(0.75, abs=0.03)
-    fbo.release()
+    release_framebuffers(gl_ctx, fbo)  # not while bound (context.release_framebuffers)
+
+
+def test_impostors_capture_the_tips_of_their_batch(gl_ctx, reef):
+    """A batch's impostor holds its tips (those not far below a texel of its frames): its
+    silhouette agrees with the meshes and tips better than an impostor of the meshes alone."""
+    from reefcli.render.frame import Renderer
+
+    with_tips = Renderer(gl_ctx, reef, terrain=False)
+    without = Renderer(gl_ctx, reef, terrain=False, impostor_tip_texels=math.inf)
+    imp, toff = with_tips.impostors, reef.batches["tip_offsets"]
+    texel = 2.0 * imp.radii / (imp.tile * imp.supersample)
+    scale = np.asarray(reef.instances["scale"])
+    captured = [int((scale[toff[b]:toff[b + 1]] >= 0.5 * texel[b]).sum())
+                for b in range(len(imp))]
+    b = int(np.argmax(captured))
+    assert captured[b] > 100
+    size, across = 240, 200.0  # near enough for the tips to cover pixels
+    dist = 2 * imp.radii[b] * (size / 2 / math.tan(math.radians(30.0))) / across
+    look = Look().plain()
+
+    def silhouette(renderer, pixels: float) -> np.ndarray:
+        renderer.impostors.impostor_pixels = pixels  # tiny: meshes only; huge: impostors
+        masks = []
+        for yaw, pitch in ((40.0, -35.0), (160.0, -60.0), (280.0, -20.0)):
+            cam = looking_at(imp.centres[b], dist, yaw=yaw, pitch=pitch, size=(size, size))
+            masks.append(renderer.render(cam, 0.0, look, keep_hdr=True).depth < 1.0)
+        return np.stack(masks)
+
+    meshes = silhouette(with_tips, 1e-3)
+    tipped, bare = silhouette(with_tips, 1e5), silhouette(without, 1e5)
+    assert gl_ctx.error == "GL_NO_ERROR"
+    with_tips.release()
+    without.release()
+
+    def iou(a, c):
+        return float((a & c).sum() / (a | c).sum())
+
+    # Thin tips hardly move the outline of a 32-texel frame, but they add their pixels:
+    # the tipped impostor covers about what the meshes and tips cover, the bare one less.
+    assert meshes.sum() > 1000
+    assert iou(tipped, meshes) >= max(0.7, iou(bare, meshes))
+    missing = abs(int(meshes.sum()) - int(tipped.sum()))
+    assert missing < 0.6 * abs(int(meshes.sum()) - int(bare.sum()))
 
 
 # -- views and commands ---------------------------------------------------------------------------

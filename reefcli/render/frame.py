@@ -42,6 +42,9 @@ SNOW_FLAKES = 6000
 SNOW_BOX_M = 14.0
 EXPOSURE = 1.0
 TIP_MIN_PIXELS = 1.0
+# An impostor captures the tips of its batch at least this many texels of its supersampled
+# frames long (inf: none); shorter ones would only alias, far below a pixel on screen.
+IMPOSTOR_TIP_TEXELS = 0.5
 
 
 @dataclass
@@ -110,8 +113,10 @@ class SpeciesDraw:
 
 class Renderer:
     def __init__(self, ctx, reef: ReefData, *, tips: bool = True, impostors: bool = True,
-                 terrain: bool = True, snow_flakes: int = SNOW_FLAKES):
+                 terrain: bool = True, snow_flakes: int = SNOW_FLAKES,
+                 impostor_tip_texels: float = IMPOSTOR_TIP_TEXELS):
         self.ctx = ctx
+        self.impostor_tip_texels = float(impostor_tip_texels)
         self.reef = reef
         self.frame_ubo = ctx.buffer(reserve=FRAME_BLOCK_BYTES)
         self.caustics = CausticsTexture(ctx)
@@ -176,7 +181,26 @@ class Renderer:
 
         self.capture = load_program(self.ctx, "base", {"BASE_PLAIN": 1, "CAPTURE_ALBEDO": 1},
                                     stages=("VERTEX_SHADER", "FRAGMENT_SHADER"))
-        return ImpostorPass(self.ctx, self.reef.batches, self.draw_impostor_batch)
+        return ImpostorPass(self.ctx, self._impostor_boxes(), self.draw_impostor_batch)
+
+    def _impostor_boxes(self) -> dict:
+        """The batch boxes grown to hold the batch's tips (a tip reaches at most its length
+        plus the sway from its base), so the impostor frames, which fit the box's sphere,
+        hold the tips they capture."""
+        b = self.reef.batches
+        lo, hi = self.bbox_min.copy(), self.bbox_max.copy()
+        toff = np.asarray(b.get("tip_offsets", np.zeros(len(lo) + 1)), np.int64)
+        if self.tips is not None and len(toff) == len(lo) + 1 and toff[-1] > 0:
+            tips = self.reef.instances
+            reach = (np.asarray(tips["scale"], np.float64) * (1.0 + self.tips.sway))[:, None]
+            pos = np.asarray(tips["position"], np.float64)
+            full = np.flatnonzero(np.diff(toff) > 0)
+            starts = toff[full]
+            lo[full] = np.minimum(lo[full], np.minimum.reduceat(pos - reach, starts)[
+                :len(full)])
+            hi[full] = np.maximum(hi[full], np.maximum.reduceat(pos + reach, starts)[
+                :len(full)])
+        return {"bbox_min": lo, "bbox_max": hi}
 
     def draw_impostor_batch(self, b: int, view_proj: np.ndarray) -> None:
         """ImpostorPass's draw_batch: batch ``b``'s base meshes, unlit albedo, for one view
@@ -192,6 +216,12 @@ class Renderer:
         sp.uniforms(self.capture, True)
         sp.buffers.draw(np.array([b]), moderngl.TRIANGLES, plain=True,
                         vao=sp.buffers.vertex_array(self.capture, plain=True))
+        toff = self.reef.batches.get("tip_offsets")
+        if self.tips is not None and toff is not None:
+            imp = self.impostors
+            texel = 2.0 * float(imp.radii[b]) / (imp.tile * imp.supersample)
+            self.tips.draw_range(int(toff[b]), int(toff[b + 1] - toff[b]),
+                                 min_scale=self.impostor_tip_texels * texel)
 
     def _species_of_batch(self, b: int):
         sid = self.reef.species[int(self.batch_species[b])]

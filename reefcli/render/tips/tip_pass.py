@@ -103,6 +103,7 @@ class TipPass:
         self.program = load_program(ctx, "tips", {"LODS": lods})
         self._cullers = {}
         self._culled = None  # the culler whose streams the commands describe
+        self._capture = None  # draw_range's program and buffers, made on first use
 
     # -- pieces the cullers share ------------------------------------------------------------
     def draw_vertex_array(self, stream_buffer):
@@ -173,6 +174,56 @@ class TipPass:
             _set(program, "u_lod", lod)
             vao.render_indirect(self.commands, ctx.TRIANGLES, count=types, first=lod * types)
 
+    def draw_range(self, first: int, count: int, lod: int | None = None,
+                   min_scale: float = 0.0) -> int:
+        """Instances ``first`` .. ``first + count`` (a batch's: bake sorts them by batch) at
+        least ``min_scale`` long, at one LOD (default the coarsest), unswayed, as unlit
+        linear albedo, with the frame block the caller bound: the impostor capture draws a
+        batch's tips with it. No cull: the caller's view holds the whole batch. Returns the
+        instances drawn."""
+        if count <= 0:
+            return 0
+        lod = self.atlas.lods - 1 if lod is None else int(lod)
+        if self._capture is None:
+            program = load_program(self.ctx, "tips", {"LODS": self.atlas.lods,
+                                                      "CAPTURE_ALBEDO": 1})
+            self._capture = {"program": program, "key": None, "stream": None, "vao": None,
+                             "commands": self.ctx.buffer(reserve=20 * self.atlas.types)}
+        cap = self._capture
+        key = (first, count, lod, float(min_scale))
+        if cap["key"] != key:
+            index = np.arange(first, first + count)
+            index = index[self.instances.scale[index] >= min_scale]
+            if not len(index):
+                cap["key"], cap["draws"], cap["drawn"] = key, 0, 0
+                return 0
+            types = self.instances.type[index].astype(np.int64)
+            order = np.argsort(types, kind="stable")
+            stream = index[order].astype(np.uint32)
+            if cap["stream"] is None or cap["stream"].size < stream.nbytes:
+                for name in ("vao", "stream"):
+                    if cap[name] is not None:
+                        cap[name].release()
+                cap["stream"] = self.ctx.buffer(reserve=max(stream.nbytes, 4096))
+                # The capture shades nothing: the normal is compiled out.
+                cap["vao"] = self.ctx.vertex_array(
+                    cap["program"], [(self.vbo, "3f 20x", "in_position"),
+                                     (cap["stream"], "1u/i", "in_instance")],
+                    self.ibo, index_element_size=4)
+            cap["stream"].write(stream.tobytes())
+            present, at, n = np.unique(types[order], return_index=True, return_counts=True)
+            r = self.atlas.ranges[present, lod]  # first index, index count, base vertex
+            commands = np.stack([r[:, 1], n, r[:, 0], r[:, 2], at], 1).astype(np.uint32)
+            cap["commands"].write(commands.tobytes())
+            cap["key"], cap["draws"], cap["drawn"] = key, len(commands), len(index)
+        if not cap["draws"]:
+            return 0
+        _set(cap["program"], "u_sway", 0.0)
+        self.instance_buffer.bind_to_storage_buffer(0)
+        self.colors.bind_to_storage_buffer(6)
+        cap["vao"].render_indirect(cap["commands"], self.ctx.TRIANGLES, count=cap["draws"])
+        return cap["drawn"]
+
     def commands_array(self) -> np.ndarray:
         """(LODS, types, 5) uint32: the indirect commands as the GPU left them (a read-back)."""
         data = np.frombuffer(self.commands.read(), np.uint32)
@@ -202,6 +253,10 @@ class TipPass:
     def release(self) -> None:
         for culler in self._cullers.values():
             culler.release()
+        if self._capture is not None:
+            for name in ("vao", "stream", "commands", "program"):
+                if self._capture[name] is not None:
+                    self._capture[name].release()
         for obj in (self.vbo, self.ibo, self.instance_buffer, self.bounds, self.ranges,
                     self.colors, self.commands, self.frame, self.reset_program, self.program):
             obj.release()
