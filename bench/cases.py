@@ -519,6 +519,20 @@ def _timed_frames(renderer, camera, look, frames: int, **kw) -> dict:
             "fps": 1000.0 / float(np.mean(wall))}
 
 
+def _best_frame(renderer, camera, look, profiled: dict, more: int, **kw) -> dict:
+    """The fastest of a profiled frame's stats and ``more`` plain frames of the same view
+    and time (no read-back): on a noisy machine the least disturbed frame."""
+    walls = [profiled["frame_wall_ms"]]
+    gpus = [profiled["frame_gpu_ms"]]
+    for _ in range(more):
+        s = renderer.render(camera, 0.0, look, read_image=False, **kw).stats
+        walls.append(s["frame_wall_ms"])
+        gpus.append(s["frame_gpu_ms"])
+    best = min(range(len(walls)), key=walls.__getitem__)
+    return {"wall_ms": walls[best], "gpu_ms": gpus[best], "fps": 1000.0 / walls[best],
+            "frames": len(walls)}
+
+
 def _render_bench(ws, sizes, level: int) -> dict:
     """Every named view at every size: the GPU expansion (frame time, primitives, passes)
     against the fully expanded reef drawn as plain meshes (same view, PSNR); culling at
@@ -554,11 +568,11 @@ def _render_bench(ws, sizes, level: int) -> dict:
             out[f"{key}_impostor_bake_ms"] = first.stats["impostor_bake_ms"]
             adaptive = renderer.render(camera, 0.0, look, profile=True)
             s, image = adaptive.stats, adaptive.image
-            # llvmpipe: the profiled frame is the measurement (a frame takes seconds); a GPU:
-            # the mean of many frames without per-pass waits or read-back.
-            timed = _timed_frames(renderer, camera, look, frames) if frames else {
-                "wall_ms": s["frame_wall_ms"], "gpu_ms": s["frame_gpu_ms"],
-                "fps": 1000.0 / s["frame_wall_ms"]}
+            # llvmpipe: the best of three frames (the profiled one and two plain ones; a frame
+            # takes a second and the shared cores are noisy); a GPU: the mean of many frames
+            # without per-pass waits or read-back.
+            timed = _timed_frames(renderer, camera, look, frames) if frames else \
+                _best_frame(renderer, camera, look, s, 2)
             out.update({f"{key}_frame_ms": timed["wall_ms"], f"{key}_gpu_ms": timed["gpu_ms"],
                         f"{key}_fps": timed["fps"], f"{key}_primitives": s["primitives"],
                         f"{key}_base_primitives": s["primitives_by_pass"]["base"],
@@ -573,7 +587,7 @@ def _render_bench(ws, sizes, level: int) -> dict:
             fframe = renderer.render(camera, 0.0, look, base=plain, profile=True)
             f = fframe.stats
             full = _timed_frames(renderer, camera, look, max(1, frames // 6), base=plain) \
-                if frames else {"wall_ms": f["frame_wall_ms"]}
+                if frames else _best_frame(renderer, camera, look, f, 1, base=plain)
             out.update({f"{key}_full_frame_ms": full["wall_ms"],
                         f"{key}_full_base_primitives": f["primitives_by_pass"]["base"],
                         f"{key}_full_pass_ms": f["pass_ms"],
@@ -613,8 +627,9 @@ def _render_bench(ws, sizes, level: int) -> dict:
 def render_128k(quick: bool) -> dict:
     """`reefcli render` on the 128k bench reef (bake_128k's; or $REEFCLI_BENCH_WORK): each of
     the paper's four views at 1920x1080 and 640x360 (quick: a small reef, 640x360 and
-    320x180), GPU expansion against the fully expanded reef as plain meshes at level 8. On a
-    real GPU the frame times are means over 60 frames and come with fps (Table 1)."""
+    320x180), GPU expansion against the fully expanded reef as plain meshes at level 8. On
+    llvmpipe a frame time is the best of three frames (full geometry: of two); on a real GPU
+    the mean over 60 frames (full geometry: 10), with fps (Table 1)."""
     import tempfile
 
     with tempfile.TemporaryDirectory() as tmp:

@@ -42,6 +42,7 @@ SNOW_FLAKES = 6000
 SNOW_BOX_M = 14.0
 EXPOSURE = 1.0
 TIP_MIN_PIXELS = 1.0
+GL_SRGB8 = 0x8C41
 # An impostor captures the tips of its batch at least this many texels of its supersampled
 # frames long (inf: none); shorter ones would only alias, far below a pixel on screen.
 IMPOSTOR_TIP_TEXELS = 0.5
@@ -79,7 +80,10 @@ class SpeciesDraw:
             self.repeat, self.height_max = (1.0, 1.0), 0.0
         if skin is not None and skin.albedo is not None:
             a = np.ascontiguousarray(skin.albedo, dtype=np.uint8)
-            self.albedo = ctx.texture((a.shape[1], a.shape[0]), 3, a.tobytes())
+            # sRGB texels decoded by the sampler (before filtering, as it should be; and no
+            # per-fragment pow).
+            self.albedo = ctx.texture((a.shape[1], a.shape[0]), 3, a.tobytes(),
+                                      internal_format=GL_SRGB8)
             self.albedo.build_mipmaps()
             self.albedo.filter = (moderngl.LINEAR_MIPMAP_LINEAR, moderngl.LINEAR)
             self.color = (1.0, 1.0, 1.0)

@@ -37,11 +37,6 @@ vec3 reef_shade(vec3 albedo, vec3 n, vec3 p, float roughness) {
     return water_transmit(surface_radiance(albedo, n, p, roughness), p);
 }
 
-// sRGB-encoded texel to linear.
-vec3 srgb_to_linear(vec3 c) {
-    return mix(c / 12.92, pow((c + 0.055) / 1.055, vec3(2.4)), step(0.04045, c));
-}
-
 // LOD debug colours (--lod-colors): level 0 green ... yellow, red, magenta.
 vec3 lod_color(float level) {
     vec3 ramp[5] = vec3[](vec3(0.1, 0.8, 0.2), vec3(0.9, 0.9, 0.1), vec3(1.0, 0.5, 0.1),

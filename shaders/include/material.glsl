@@ -5,7 +5,7 @@
 #include "lighting.glsl"
 #include "../impostor_fade.glsl"
 
-uniform sampler2D u_albedo;  // sRGB texels
+uniform sampler2D u_albedo;  // an sRGB texture: the sampler returns linear values
 uniform vec2 u_albedo_repeat;
 uniform vec3 u_color;        // linear tint multiplied in (1 with a baked albedo map)
 uniform float u_roughness;
@@ -28,7 +28,7 @@ vec4 base_material(vec3 pos, vec3 normal, vec2 uv, float level, float height) {
     if (dot(g, n) < 0.0) g = -g;
     n = normalize(mix(n, g, u_geom_normal));
     if (!gl_FrontFacing) n = -n;
-    vec3 albedo = srgb_to_linear(texture(u_albedo, uv * u_albedo_repeat).rgb) * u_color;
+    vec3 albedo = texture(u_albedo, uv * u_albedo_repeat).rgb * u_color;  // sRGB texture
     albedo *= mix(0.8, 1.1, clamp(height, 0.0, 1.0));  // spine and bump tips a little paler
 #ifdef CAPTURE_ALBEDO
     return vec4(albedo, 1.0);
