@@ -61,11 +61,19 @@ vec3 god_rays(vec3 dir, float dist) {
     float g = 0.6;
     float mu = -dot(dir, u_sun_dir.xyz);  // cosine of the scattering angle
     float phase = (1.0 - g * g) / pow(1.0 + g * g - 2.0 * g * mu, 1.5) / (4.0 * 3.14159265);
+    // Below the surface the depth is linear along the ray, -(z0 + dz t), so the light there,
+    // E(depth) exp(-c t), is exponential in t: one exp for the first sample and one for the
+    // step ratio instead of two per sample (the samples above the surface end the march).
+    vec3 kd = u_flags.x == 0 ? vec3(0.0) : u_kd.rgb;
+    float t0 = jitter * dt;
+    vec3 light = u_sun.rgb * exp(kd * (u_cam_pos.z + dir.z * t0) - u_beam.rgb * t0);
+    vec3 ratio = exp((kd * dir.z - u_beam.rgb) * dt);
     for (int i = 0; i < N; ++i) {
         float t = (float(i) + jitter) * dt;
         vec3 p = u_cam_pos.xyz + dir * t;
         if (p.z > 0.0) break;
-        acc += shaft(p) * downwelling(water_depth(p)) * exp(-u_beam.rgb * t);
+        acc += shaft(p) * light;
+        light *= ratio;
     }
     return acc * u_scatter.rgb * phase * dt * 4.0;
 }
