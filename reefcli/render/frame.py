@@ -26,14 +26,10 @@ from reefcli.render.context import (
     set_uniforms,
 )
 from reefcli.render.look import FRAME_BLOCK_BYTES, Look, frame_block, frame_block_matrix
-from reefcli.render.meshes import (
-    SpeciesBuffers,
-    box_distance,
-    boxes_in_frustum,
-    rows_to_draw,
-    species_geometry,
-)
+from reefcli.render.meshes import box_distance, boxes_in_frustum, rows_to_draw
+from reefcli.render.queries import counted, optional_query, timed
 from reefcli.render.scene import ReefData
+from reefcli.render.species_draw import SpeciesDraw
 from reefcli.render.terrain import Terrain
 
 BASE_STAGES = ("VERTEX_SHADER", "TESS_CONTROL_SHADER", "TESS_EVALUATION_SHADER",
@@ -42,7 +38,6 @@ SNOW_FLAKES = 6000
 SNOW_BOX_M = 14.0
 EXPOSURE = 1.0
 TIP_MIN_PIXELS = 1.0
-GL_SRGB8 = 0x8C41
 # An impostor captures the tips of its batch at least this many texels of its supersampled
 # frames long (inf: none); shorter ones would only alias, far below a pixel on screen.
 IMPOSTOR_TIP_TEXELS = 0.5
@@ -54,65 +49,6 @@ class Frame:
     stats: dict
     hdr: np.ndarray | None = None  # (H, W, 4) float32 linear radiance (keep_hdr=True)
     depth: np.ndarray | None = None  # (H, W) float32 window depth in [0, 1]
-
-
-class SpeciesDraw:
-    """A species' buffers, maps and material uniforms."""
-
-    def __init__(self, ctx, reef: ReefData, sid: str, members_by_batch: dict, program):
-        import moderngl
-
-        variant, scale = reef.variant_and_scale(sid)
-        self.sid = sid
-        self.reef_arrays = reef.decoded[sid]
-        self.geom = species_geometry(sid, reef.decoded[sid], members_by_batch, reef.pop,
-                                     np.asarray(reef.z), variant, scale)
-        self.buffers = SpeciesBuffers(ctx, self.geom, *program)
-        skin = reef.skins.get(sid)
-        look = reef.looks.get(sid)
-        if skin is not None and skin.param is not None:
-            p = np.ascontiguousarray(skin.param, dtype=np.float16)
-            self.param = ctx.texture((p.shape[1], p.shape[0]), 4, p.tobytes(), dtype="f2")
-            self.repeat = tuple(float(r) for r in skin.uv_repeat)
-            self.height_max = skin.height_max
-        else:
-            self.param = ctx.texture((1, 1), 4, np.zeros(4, np.float16).tobytes(), dtype="f2")
-            self.repeat, self.height_max = (1.0, 1.0), 0.0
-        if skin is not None and skin.albedo is not None:
-            a = np.ascontiguousarray(skin.albedo, dtype=np.uint8)
-            # sRGB texels decoded by the sampler (before filtering, as it should be; and no
-            # per-fragment pow).
-            self.albedo = ctx.texture((a.shape[1], a.shape[0]), 3, a.tobytes(),
-                                      internal_format=GL_SRGB8)
-            self.albedo.build_mipmaps()
-            self.albedo.filter = (moderngl.LINEAR_MIPMAP_LINEAR, moderngl.LINEAR)
-            self.color = (1.0, 1.0, 1.0)
-        else:
-            self.albedo = ctx.texture((1, 1), 3, bytes([255, 255, 255]))
-            self.color = look.color if look else (0.6, 0.6, 0.6)
-        for tex in (self.param, self.albedo):
-            tex.repeat_x = tex.repeat_y = True
-        self.param.filter = (moderngl.LINEAR, moderngl.LINEAR)
-        self.roughness = look.roughness if look else 0.6
-
-    @property
-    def nbytes(self) -> int:
-        return self.buffers.nbytes + self.param.size[0] * self.param.size[1] * 8 + \
-            self.albedo.size[0] * self.albedo.size[1] * 4
-
-    def uniforms(self, program, expand: bool) -> None:
-        self.param.use(2)
-        self.albedo.use(3)
-        set_uniforms(program, u_param=2, u_albedo=3, u_repeat=self.repeat,
-                     u_albedo_repeat=self.repeat, u_disp_scale=1.0 if expand else 0.0,
-                     u_height_max=self.height_max, u_color=self.color,
-                     u_roughness=self.roughness,
-                     u_geom_normal=0.5 if (expand and self.height_max > 0) else 0.0)
-
-    def release(self) -> None:
-        self.buffers.release()
-        self.param.release()
-        self.albedo.release()
 
 
 class Renderer:
@@ -375,7 +311,7 @@ class Renderer:
             self.impostors.bake(np.flatnonzero(visible & (fade > 0)))
             bake_ms = (time.perf_counter() - t_bake) * 1e3
         t0 = time.perf_counter()
-        timer = _query(ctx, time=True)
+        timer = optional_query(ctx, time=True)
         if timer is not None:
             timer.mglo.begin()
         fbo.use()
@@ -390,7 +326,7 @@ class Renderer:
             np.flatnonzero(visible)
         impostor_only = int((visible & (fade >= 1.0)).sum()) if fade is not None else 0
         self.bind_frame(camera, t, look)
-        with _counting(ctx, prims, "base", passes):
+        with counted(ctx, prims, "base", passes):
             if base is None:
                 drew = self.draw_base(drawn, expand, camera, look, fade)
             else:
@@ -402,7 +338,7 @@ class Renderer:
         ctx.wireframe = look.wireframe
         if draw_tips:
             self.tips.cull(camera)
-            with _counting(ctx, prims, "tips", passes):
+            with counted(ctx, prims, "tips", passes):
                 self.tips.draw(camera, t, look)
         # The seabed after the sealife on it: its pixels under them fail the early depth
         # test instead of being shaded and then overdrawn.
@@ -410,12 +346,12 @@ class Renderer:
             ctx.wireframe = False
             ctx.enable_only(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
             self.bind_frame(camera, t, look)
-            with _counting(ctx, prims, "terrain", passes):
+            with counted(ctx, prims, "terrain", passes):
                 self.terrain.draw(look.wireframe)
             ctx.wireframe = look.wireframe
         impostors_drawn = 0
         if use_impostors:
-            with _counting(ctx, prims, "impostors", passes):
+            with counted(ctx, prims, "impostors", passes):
                 impostors_drawn = self.impostors.draw(camera, t, look, visible=visible,
                                                       fade=fade)
         ctx.wireframe = False
@@ -425,7 +361,7 @@ class Renderer:
         ctx.enable_only(moderngl.DEPTH_TEST)
         ctx.depth_func = "<="
         fbo.depth_mask = False
-        with _timing(ctx, passes, "water"):
+        with timed(ctx, passes, "water"):
             set_uniforms(self.background, u_far=camera.far,
                          u_inv_view_proj=_inverse_vp(camera))
             self.background_vao.render(moderngl.TRIANGLES, vertices=3)
@@ -437,7 +373,7 @@ class Renderer:
             fbo.depth_mask = False
             set_uniforms(self.snow, u_box=SNOW_BOX_M, u_flake_m=0.004,
                          u_drift=(0.05, 0.02, -0.01))
-            with _timing(ctx, passes, "snow"):
+            with timed(ctx, passes, "snow"):
                 self.snow_vao.render(moderngl.POINTS, vertices=self.snow_flakes)
             fbo.depth_mask = True
 
@@ -447,14 +383,14 @@ class Renderer:
             rays_fbo.use()
             set_uniforms(self.rays, u_depth_tex=5, u_far=camera.far,
                          u_inv_view_proj=_inverse_vp(camera))
-            with _timing(ctx, passes, "god_rays"):
+            with timed(ctx, passes, "god_rays"):
                 self.rays_vao.render(moderngl.TRIANGLES, vertices=3)
         out.use()
         hdr.use(4)
         rays.use(6)
         white = look.white_gains(-camera.position[2]) if look.fog else (1.0, 1.0, 1.0)
         set_uniforms(self.post, u_hdr=4, u_rays=6, u_exposure=EXPOSURE, u_white=white)
-        with _timing(ctx, passes, "tone_map"):
+        with timed(ctx, passes, "tone_map"):
             self.empty_vao.render(moderngl.TRIANGLES, vertices=3)
         cpu_ms = (time.perf_counter() - t0) * 1e3
         if timer is not None:
@@ -546,51 +482,3 @@ class Renderer:
 
 def _inverse_vp(camera: Camera) -> np.ndarray:
     return np.linalg.inv(camera.view_projection().astype(np.float64)).astype(np.float32)
-
-
-def _query(ctx, **kind):
-    try:
-        return ctx.query(**kind)
-    except Exception:  # a driver without timer queries: reported as unavailable
-        return None
-
-
-class _timing:
-    """With ``times`` (a profiled frame), the wall time of the draws inside to glFinish in
-    ``times[name]`` (ms); without, nothing."""
-
-    def __init__(self, ctx, times: dict | None, name: str):
-        self.ctx, self.times, self.name = ctx, times, name
-
-    def __enter__(self):
-        if self.times is not None:
-            self.ctx.finish()
-            self.t = time.perf_counter()
-
-    def __exit__(self, *exc):
-        if self.times is not None:
-            self.ctx.finish()
-            self.times[self.name] = (time.perf_counter() - self.t) * 1e3
-
-
-class _counting:
-    """A primitives-generated query around the draws inside, kept in ``into[name]``; read
-    after the frame (reading at once would stall the pipeline). With ``times``, the pass's
-    wall time to glFinish goes in ``times[name]`` (ms)."""
-
-    def __init__(self, ctx, into: dict, name: str, times: dict | None = None):
-        self.ctx, self.name, self.times = ctx, name, times
-        self.q = ctx.query(primitives=True)
-        into[name] = self.q
-
-    def __enter__(self):
-        if self.times is not None:
-            self.ctx.finish()
-            self.t = time.perf_counter()
-        self.q.mglo.begin()
-
-    def __exit__(self, *exc):
-        self.q.mglo.end()
-        if self.times is not None:
-            self.ctx.finish()
-            self.times[self.name] = (time.perf_counter() - self.t) * 1e3

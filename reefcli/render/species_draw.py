@@ -1,0 +1,72 @@
+"""One species on the GPU for the frame: its base-mesh buffers (reefcli/render/meshes.py), its
+skin's parameter map and albedo as textures, and the material uniforms the base programs
+read."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from reefcli.render.context import set_uniforms
+from reefcli.render.meshes import SpeciesBuffers, species_geometry
+from reefcli.render.scene import ReefData
+
+GL_SRGB8 = 0x8C41
+
+
+class SpeciesDraw:
+    """A species' buffers, maps and material uniforms."""
+
+    def __init__(self, ctx, reef: ReefData, sid: str, members_by_batch: dict, program):
+        import moderngl
+
+        variant, scale = reef.variant_and_scale(sid)
+        self.sid = sid
+        self.reef_arrays = reef.decoded[sid]
+        self.geom = species_geometry(sid, reef.decoded[sid], members_by_batch, reef.pop,
+                                     np.asarray(reef.z), variant, scale)
+        self.buffers = SpeciesBuffers(ctx, self.geom, *program)
+        skin = reef.skins.get(sid)
+        look = reef.looks.get(sid)
+        if skin is not None and skin.param is not None:
+            p = np.ascontiguousarray(skin.param, dtype=np.float16)
+            self.param = ctx.texture((p.shape[1], p.shape[0]), 4, p.tobytes(), dtype="f2")
+            self.repeat = tuple(float(r) for r in skin.uv_repeat)
+            self.height_max = skin.height_max
+        else:
+            self.param = ctx.texture((1, 1), 4, np.zeros(4, np.float16).tobytes(), dtype="f2")
+            self.repeat, self.height_max = (1.0, 1.0), 0.0
+        if skin is not None and skin.albedo is not None:
+            a = np.ascontiguousarray(skin.albedo, dtype=np.uint8)
+            # sRGB texels decoded by the sampler (before filtering, as it should be; and no
+            # per-fragment pow).
+            self.albedo = ctx.texture((a.shape[1], a.shape[0]), 3, a.tobytes(),
+                                      internal_format=GL_SRGB8)
+            self.albedo.build_mipmaps()
+            self.albedo.filter = (moderngl.LINEAR_MIPMAP_LINEAR, moderngl.LINEAR)
+            self.color = (1.0, 1.0, 1.0)
+        else:
+            self.albedo = ctx.texture((1, 1), 3, bytes([255, 255, 255]))
+            self.color = look.color if look else (0.6, 0.6, 0.6)
+        for tex in (self.param, self.albedo):
+            tex.repeat_x = tex.repeat_y = True
+        self.param.filter = (moderngl.LINEAR, moderngl.LINEAR)
+        self.roughness = look.roughness if look else 0.6
+
+    @property
+    def nbytes(self) -> int:
+        return self.buffers.nbytes + self.param.size[0] * self.param.size[1] * 8 + \
+            self.albedo.size[0] * self.albedo.size[1] * 4
+
+    def uniforms(self, program, expand: bool) -> None:
+        self.param.use(2)
+        self.albedo.use(3)
+        set_uniforms(program, u_param=2, u_albedo=3, u_repeat=self.repeat,
+                     u_albedo_repeat=self.repeat, u_disp_scale=1.0 if expand else 0.0,
+                     u_height_max=self.height_max, u_color=self.color,
+                     u_roughness=self.roughness,
+                     u_geom_normal=0.5 if (expand and self.height_max > 0) else 0.0)
+
+    def release(self) -> None:
+        self.buffers.release()
+        self.param.release()
+        self.albedo.release()
