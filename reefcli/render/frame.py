@@ -136,16 +136,16 @@ class Renderer:
             pos = np.asarray(tips["position"], np.float64)
             full = np.flatnonzero(np.diff(toff) > 0)
             starts = toff[full]
-            lo[full] = np.minimum(lo[full], np.minimum.reduceat(pos - reach, starts)[
-                :len(full)])
-            hi[full] = np.maximum(hi[full], np.maximum.reduceat(pos + reach, starts)[
-                :len(full)])
+            # Empty batches between two others add no instances: each segment is one batch.
+            lo[full] = np.minimum(lo[full], np.minimum.reduceat(pos - reach, starts))
+            hi[full] = np.maximum(hi[full], np.maximum.reduceat(pos + reach, starts))
         return {"bbox_min": lo, "bbox_max": hi}
 
     def draw_impostor_batch(self, b: int, view_proj: np.ndarray) -> None:
-        """ImpostorPass's draw_batch: batch ``b``'s base meshes, unlit albedo, for one view
-        of its atlas (plain triangles with the skin on the corners: at the few pixels of an
-        impostor frame finer detail would not show)."""
+        """ImpostorPass's draw_batch: batch ``b``'s base meshes and tips, unlit albedo, for
+        one view of its atlas (plain triangles with the skin on the corners, tips at their
+        coarsest LOD and only those at least ``impostor_tip_texels`` long: at the few pixels
+        of an impostor frame finer detail would not show)."""
         import moderngl
 
         self.frame_ubo.write(frame_block_matrix(view_proj, 0.0, Look().plain()))
