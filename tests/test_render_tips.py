@@ -356,3 +356,40 @@ def test_bad_arrays_name_the_file_and_field(gl_ctx):
         TipPass(gl_ctx, atlas, three_tips([3.0]), method="cpu")
     assert str(err.value) == "tip culling method 'cpu': expected one of compute, feedback"
     assert gl_ctx.error == "GL_NO_ERROR"
+
+
+def test_draw_range_draws_the_range_at_least_min_scale_long_unlit(gl_ctx):
+    """The impostor capture's draw: only instances of the range and at least min_scale long,
+    at the coarsest LOD, in the type's colour (unlit, darker towards the base), through the
+    frame block the caller bound."""
+    from reefcli.render.tips import TipPass
+
+    atlas = make_atlas(1, (30.0, 12.0), radius=0.4)
+    inst = three_tips([5.0, 6.0, 7.0], upright=True)
+    inst["scale"] = np.array([1.0, 0.6, 0.3], np.float32)
+    color = np.array([[0.2, 0.6, 0.9]], np.float32)
+    tips = TipPass(gl_ctx, atlas, inst, sway=0.0, type_colors=color)
+    centres = inst["position"] + inst["scale"][:, None] * [0.0, 0.0, 0.7]
+
+    def drawn(first, count, min_scale):
+        fbo = framebuffer(gl_ctx, (CAMERA.width, CAMERA.height))
+        fbo.use()
+        fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
+        gl_ctx.enable(gl_ctx.DEPTH_TEST)
+        tips.bind_frame(CAMERA)
+        n = tips.draw_range(first, count, min_scale=min_scale)
+        image = np.frombuffer(fbo.read(components=4), np.uint8).reshape(
+            CAMERA.height, CAMERA.width, 4)
+        covered = [bool(image[int(y), int(x), 3]) for x, y in project(CAMERA, centres)]
+        return n, covered, image
+
+    assert drawn(0, 3, 0.0)[:2] == (3, [True, True, True])
+    assert drawn(0, 3, 0.5)[:2] == (2, [True, True, False])
+    assert drawn(1, 2, 0.0)[:2] == (2, [False, True, True])
+    assert drawn(0, 3, 2.0)[:2] == (0, [False, False, False])
+    _, _, image = drawn(0, 1, 0.0)
+    rgb = image[image[..., 3] > 0][:, :3] / 255.0
+    # Unlit: the linear colour times 0.7 (base) .. 1 (end), nothing else.
+    assert (rgb <= color[0] + 1 / 255).all() and (rgb >= 0.7 * color[0] - 1 / 255).all()
+    tips.release()
+    assert gl_ctx.error == "GL_NO_ERROR"
