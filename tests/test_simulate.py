@@ -38,12 +38,16 @@ def workspace(reef_exr, tmp_path_factory):
     return out, json.loads(result.stdout)
 
 
+def fringing(size: int, species):
+    """(environment, site) of the fringing preset, ``size`` cells of 2 m (terrain seed 11)."""
+    site, _ = resolve_site("fringing")
+    return compute_environment(generate("fringing", size, 2.0, 11), 2.0, site, species), site
+
+
 @pytest.fixture(scope="session")
 def simulation(bundled_species):
     """The fringing preset, 256 m across at 2 m pixels, after LONG_STEPS years."""
-    depth = generate("fringing", 128, 2.0, 11)
-    site, _ = resolve_site("fringing")
-    env = compute_environment(depth, 2.0, site, bundled_species)
+    env, site = fringing(128, bundled_species)
     sim = Simulation(env, bundled_species, site, seed=5)
     sim.seed_random(5000)
     sim.run(LONG_STEPS)
@@ -292,9 +296,7 @@ def test_hosted_species_live_only_within_reach_of_a_living_host(simulation, bund
 
 
 def test_hosted_species_die_when_their_host_is_gone(bundled_species):
-    depth = generate("fringing", 64, 2.0, 11)
-    site, _ = resolve_site("fringing")
-    env = compute_environment(depth, 2.0, site, bundled_species)
+    env, site = fringing(64, bundled_species)
     sim = Simulation(env, bundled_species, site, seed=3)
     sim.seed_random(3000)
     ids = [s.id for s in bundled_species]
@@ -354,9 +356,7 @@ def test_simulation_needs_the_host_among_its_species(bundled_species):
     from reefcli.errors import ReefError
 
     without = [s for s in bundled_species if s.id != "heteractis_magnifica"]
-    depth = generate("fringing", 32, 2.0, 11)
-    site, _ = resolve_site("fringing")
-    env = compute_environment(depth, 2.0, site, without)
+    env, site = fringing(32, without)
     with pytest.raises(ReefError) as err:
         Simulation(env, without, site, seed=1)
     assert str(err.value).startswith("amphiprion_ocellaris: ecology.host: host species "
