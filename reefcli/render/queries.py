@@ -33,22 +33,18 @@ class timed:
 
 class counted:
     """A primitives-generated query around the draws inside, kept in ``into[name]``; read
-    after the frame (reading at once would stall the pipeline). With ``times``, the pass's
-    wall time to glFinish goes in ``times[name]`` (ms)."""
+    after the frame (reading at once would stall the pipeline). With ``times``, the pass is
+    timed as well (``timed``)."""
 
     def __init__(self, ctx, into: dict, name: str, times: dict | None = None):
-        self.ctx, self.name, self.times = ctx, name, times
+        self.timer = timed(ctx, times, name)
         self.q = ctx.query(primitives=True)
         into[name] = self.q
 
     def __enter__(self):
-        if self.times is not None:
-            self.ctx.finish()
-            self.t = time.perf_counter()
+        self.timer.__enter__()
         self.q.mglo.begin()
 
     def __exit__(self, *exc):
         self.q.mglo.end()
-        if self.times is not None:
-            self.ctx.finish()
-            self.times[self.name] = (time.perf_counter() - self.t) * 1e3
+        self.timer.__exit__(*exc)
