@@ -31,6 +31,7 @@ _MODULES = {
     "render": ("reefcli.render.run", "RenderArgs"),
     "sheet": ("reefcli.render.sheet", "SheetArgs"),
     "build": ("reefcli.builder.run", "BuildArgs"),
+    "preview": ("reefcli.preview.run", "PreviewArgs"),
 }
 STAGES = ("terrain", "simulate", "decode", "bake", "package")
 

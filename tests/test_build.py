@@ -94,12 +94,22 @@ def test_a_first_build_runs_everything_and_validates(base):
 def test_nothing_changed_does_nothing_in_under_a_second(base, tmp_path, inputs):
     mine, work = fresh(tmp_path, inputs, base)
     before = digests(work)
+    manifest = json.loads((work / "manifest.json").read_text())
     data = build(mine, work)
     assert data["nothing_changed"] and not any(ran(data).values())
     assert data["seconds"] < 1.0
     after = digests(work)
-    # Only the build's cache of file hashes may change (the copy moved every path).
-    assert {k for k in after if after[k] != before.get(k)} <= {".build-hashes.json"}
+    # Only the build's cache of file hashes and the build's recorded settings (their paths)
+    # may change: the copy moved every path.
+    assert {k for k in after if after[k] != before.get(k)} <= {".build-hashes.json",
+                                                               "manifest.json"}
+    now = json.loads((work / "manifest.json").read_text())
+    assert now["build"]["species"] == str((mine / "species").resolve())
+    assert {k: v for k, v in now.items() if k != "build"} == \
+        {k: v for k, v in manifest.items() if k != "build"}
+    again = digests(work)
+    build(mine, work)
+    assert digests(work)["manifest.json"] == again["manifest.json"]  # unchanged: not written
 
 
 def test_a_skin_edit_rebakes_that_species_alone(base, tmp_path, inputs):

@@ -23,7 +23,7 @@ LAYERS = [
     ("models", {"species", "site", "schemas", "terrain", "ecology"}, True),
     ("services", {"formats", "geometry", "grammar", "gl"}, True),
     ("stages", {"simulate", "decode", "bake", "render", "package"}, False),
-    ("pipeline", {"pipeline", "builder"}, True),
+    ("pipeline", {"pipeline", "builder", "preview"}, True),
     ("interface", {"cli", "__main__", "__init__"}, True),  # __init__: the Python API
 ]
 RANK = {part: rank for rank, (_name, parts, _side) in enumerate(LAYERS) for part in parts}

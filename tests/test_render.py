@@ -132,6 +132,36 @@ def test_programs_compile_and_link(gl_ctx, name, defines, stages):
     assert gl_ctx.error == "GL_NO_ERROR"
 
 
+def test_recompile_is_all_or_none_from_the_context_folder(gl_ctx, tmp_path):
+    """A context reads its programs from the folder use_shader_dir gives it; after an edit,
+    recompile_programs brings every cached variant up to date, and a broken edit leaves the
+    cache as it was, with the error at file:line."""
+    import reefcli.gl.programs as programs
+    from reefcli.errors import ReefError
+    from reefcli.gl.context import create_context
+
+    (tmp_path / "include").mkdir()
+    src = ("#ifdef VERTEX_SHADER\nvoid main() { gl_Position = vec4(0); }\n#endif\n"
+           "#ifdef FRAGMENT_SHADER\nout vec4 c;\nvoid main() { c = vec4(COLOR); }\n#endif\n")
+    (tmp_path / "flat.glsl").write_text(src.replace("COLOR", "1.0"))
+    ctx = create_context()
+    try:
+        programs.use_shader_dir(ctx, tmp_path)
+        first = programs.load_program(ctx, "flat", {"A": 1})
+        assert programs.load_program(ctx, "flat", {"A": 1}) is first
+        (tmp_path / "flat.glsl").write_text(src.replace("COLOR", "undefined_thing"))
+        with pytest.raises(ReefError, match=r"flat.glsl:6:\d+: error"):
+            programs.recompile_programs(ctx)
+        assert programs.load_program(ctx, "flat", {"A": 1}) is first  # the last good one
+        (tmp_path / "flat.glsl").write_text(src.replace("COLOR", "0.5"))
+        assert programs.recompile_programs(ctx) == 1
+        again = programs.load_program(ctx, "flat", {"A": 1})
+        assert again is not first and programs._released(first)
+        assert ctx.error == "GL_NO_ERROR"
+    finally:
+        ctx.release()
+
+
 def test_loader_errors_name_the_file_and_the_log(gl_ctx, tmp_path, monkeypatch):
     import reefcli.gl.programs as programs
     from reefcli.errors import ReefError
@@ -152,7 +182,7 @@ def test_loader_errors_name_the_file_and_the_log(gl_ctx, tmp_path, monkeypatch):
     message = str(bad.value)
     assert str(tmp_path / "bad.glsl") in message
     assert "fragment stage" in message and "undefined_thing" in message
-    assert "source 0 = bad.glsl, source 1 = ok.glsl" in message
+    assert "bad.glsl:7:" in message  # the driver's source:line, as file:line
     assert "\n" not in message  # one line, as every ReefError
     with pytest.raises(ReefError, match=r"include/b.glsl:1: circular #include of a.glsl "
                                         r"\(loop.glsl -> a.glsl -> b.glsl -> a.glsl\)"):

@@ -54,6 +54,7 @@ class BuildArgs:
     preset: str = DEFAULT_PRESET  # the terrain without a depth map
     size: int = DEFAULT_SIZE
     terrain_pixel: float = DEFAULT_PIXEL
+    until: str | None = None  # the last stage to run (None: all, up to the package)
 
 
 @dataclass
@@ -71,6 +72,10 @@ def run(args: BuildArgs, report) -> Result:
     check_out_dir(work)
     names = ["terrain"] * (args.depth is None) + ["simulate", "decode", "bake"] \
         + ["thumbnails"] * args.views + ["package"]
+    if args.until is not None:
+        if args.until not in names:
+            raise ReefError(f"--until {args.until!r}: expected one of {', '.join(names)}")
+        names = names[:names.index(args.until) + 1]
     steps: dict[str, _Step] = {}
     warming = warm.start()
     try:
@@ -83,6 +88,9 @@ def run(args: BuildArgs, report) -> Result:
                 steps[name] = _STEPS[name](args, work, report)
                 steps[name].seconds = time.perf_counter() - t
                 report.stage_done()
+        from reefcli.builder.recorded import record_args
+
+        record_args(work, args)
     finally:
         if warming is not None and warming.poll() is None:
             warming.kill()
@@ -279,13 +287,14 @@ def _summary_data(args: BuildArgs, work: Path, steps: dict, seconds: float) -> d
     from reefcli.builder.figures import reef_figures
 
     ran = [s.name for s in steps.values() if s.ran]
-    data = {"workspace": str(work), "package": str(_target(args, work)),
+    data = {"workspace": str(work),
+            "package": str(_target(args, work)) if "package" in steps else None,
             "nothing_changed": not ran, "seconds": seconds,
             "stages": {s.name: {"ran": s.ran, "seconds": s.seconds,
                                 **({"species": s.species} if s.species is not None else {})}
                        for s in steps.values()},
             **reef_figures(Workspace(work))}
-    if args.views:
+    if "thumbnails" in steps:
         data["thumbnails"] = str(work / "thumbnails")
     return data
 

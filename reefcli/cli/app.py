@@ -270,6 +270,42 @@ def render(
 
 @app.command()
 @guarded
+def preview(
+    work: Annotated[Path, typer.Argument(help="Workspace folder (after bake or build).",
+                                         file_okay=False)],
+    view: Annotated[str | None, typer.Option(
+        help="The named view to start at [default: seabed-1].")] = None,
+    size: Annotated[str, typer.Option(help="Window size, WIDTHxHEIGHT.")] = "1280x720",
+    fullscreen: Annotated[bool, typer.Option(help="Fill the screen.")] = False,
+    watch: Annotated[bool, typer.Option(
+        help="Follow edits: shaders recompile, an edited species or grammar is rebuilt "
+             "(decode and bake of that species) and swapped in.")] = False,
+    species: Annotated[Path | None, typer.Option(
+        help="The species folder --watch follows [default: the bundled species].",
+        file_okay=False)] = None,
+    grammars: Annotated[Path | None, typer.Option(
+        help="The grammar folder --watch follows [default: the bundled grammars].",
+        file_okay=False)] = None,
+    shaders: Annotated[Path | None, typer.Option(
+        help="Read the GL programs from this folder (a copy of shaders/ to edit) "
+             "[default: the bundled shaders].", file_okay=False)] = None,
+    script: Annotated[Path | None, typer.Option(
+        help="Drive the window from a file of timed actions (docs/preview.md).",
+        dir_okay=False)] = None,
+    quiet: Quiet = False,
+    json: Json = False,
+) -> None:
+    """Open the live swim-through window: the reef as `reefcli render` draws it, with a
+    HUD, picking, toggles and (with --watch) live edits. Press H in it for the keys."""
+    preview = stage("preview")
+    report = Reporter(quiet, json)
+    args = preview.Args(work=work, view=view, size=size, fullscreen=fullscreen, watch=watch,
+                        species=species, grammars=grammars, shaders=shaders, script=script)
+    report.result(preview.run(args, report))
+
+
+@app.command()
+@guarded
 def sheet(
     work: Annotated[Path, typer.Argument(help="Workspace folder (after bake).",
                                          file_okay=False)],

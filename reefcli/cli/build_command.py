@@ -55,6 +55,9 @@ def build(
                                    "WORK/thumbnails/.")] = True,
     force: Annotated[bool, typer.Option(
         help="Rerun every stage from scratch, keeping nothing of an earlier build.")] = False,
+    until: Annotated[str | None, typer.Option(
+        help="Stop after this stage (terrain, simulate, decode, bake, thumbnails) "
+             "[default: build everything, up to the package].")] = None,
     quiet: Quiet = False,
     json: Json = False,
 ) -> None:
@@ -71,5 +74,5 @@ def build(
                       package=package, usdz=usdz, jobs=jobs, seed=seed, count=count,
                       steps=steps, region=parse_region(region), pixel_size=pixel_size,
                       channel=channel, initial=initial, max_individuals=max_individuals,
-                      views=views, force=force)
+                      views=views, force=force, until=until)
     report.result(build.run(args, report))

@@ -121,6 +121,12 @@ class Workspace:
         data["stages"][stage].update(fields)
         atomic.write_text(self.manifest_path, json.dumps(data, indent=2, sort_keys=False) + "\n")
 
+    def set_entry(self, key: str, value) -> None:
+        """A top-level entry of the manifest beside ``stages`` (the build's settings)."""
+        data = self.manifest()
+        data[key] = value
+        atomic.write_text(self.manifest_path, json.dumps(data, indent=2, sort_keys=False) + "\n")
+
     def last_entry(self, stage: str) -> dict | None:
         """The stage's entry, or the one it had before an upstream stage ran again."""
         data = self.manifest()

@@ -17,6 +17,10 @@ lives exactly as long as the context does (a dictionary keyed by context would h
 context through its programs, which reference it). Like every GL object, a cached program
 works while its context is the current one: ask with the context the GL calls go to.
 compile_program builds a fresh program that the caller owns and releases.
+
+The files come from the bundled ``shaders/`` folder, or from the folder ``use_shader_dir``
+gives a context (the preview's ``--shaders``); ``recompile_programs`` compiles every cached
+variant again from the files as they are now, all or none (the last good ones stay).
 """
 
 from __future__ import annotations
@@ -39,10 +43,22 @@ STAGES = {
 COMPUTE = "COMPUTE_SHADER"
 _INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"\s*$')
 _CACHE_ATTRIBUTE = "_reefcli_programs"
+_FOLDER_ATTRIBUTE = "_reefcli_shader_dir"
+_LOG_PLACE = re.compile(r"\b(\d+):(\d+)\((\d+)\)")  # Mesa's "source:line(column)"
 
 
-def shader_path(name: str) -> Path:
-    path = data_dir("shaders") / f"{name}.glsl"
+def use_shader_dir(ctx, folder: Path | None) -> None:
+    """Read this context's programs from ``folder`` (None: the bundled shaders)."""
+    setattr(ctx, _FOLDER_ATTRIBUTE, None if folder is None else Path(folder))
+
+
+def shader_dir(ctx=None) -> Path:
+    folder = getattr(ctx, _FOLDER_ATTRIBUTE, None) if ctx is not None else None
+    return folder if folder is not None else data_dir("shaders")
+
+
+def shader_path(name: str, folder: Path | None = None) -> Path:
+    path = (folder if folder is not None else data_dir("shaders")) / f"{name}.glsl"
     if not path.is_file():
         raise ReefError(f"{path}: no such shader program")
     return path
@@ -57,11 +73,12 @@ def stages_of(source: str) -> list[str]:
 
 
 def preprocess(path: Path, stage: str, defines: dict | None = None) -> tuple[str, list[Path]]:
-    """The full source of one stage and the files in source-string order (index = k)."""
+    """The full source of one stage and the files in source-string order (index = k).
+    Includes come from the ``include`` folder beside ``path``."""
     files: list[Path] = [path]
     head = [GLSL_VERSION, f"#define {stage}"]
     head += [f"#define {k} {_glsl_value(v)}" for k, v in (defines or {}).items()]
-    body = _expand(path, files, [path])
+    body = _expand(path, files, [path], path.parent / "include")
     return "\n".join(head) + "\n#line 1 0\n" + body, files
 
 
@@ -73,8 +90,7 @@ def _glsl_value(value) -> str:
     return str(value)
 
 
-def _expand(path: Path, files: list[Path], chain: list[Path]) -> str:
-    include_dir = data_dir("shaders") / "include"
+def _expand(path: Path, files: list[Path], chain: list[Path], include_dir: Path) -> str:
     index = files.index(path)
     out = []
     for number, line in enumerate(path.read_text(encoding="utf-8").splitlines(), start=1):
@@ -92,7 +108,7 @@ def _expand(path: Path, files: list[Path], chain: list[Path]) -> str:
         if target not in files:
             files.append(target)
         out.append(f"#line 1 {files.index(target)}")
-        out.append(_expand(target, files, [*chain, target]))
+        out.append(_expand(target, files, [*chain, target], include_dir))
         out.append(f"#line {number + 1} {index}")
     return "\n".join(out)
 
@@ -105,7 +121,7 @@ def compile_program(ctx, name: str, defines: dict | None = None, varyings=None, 
     naming the file and the log."""
     import moderngl
 
-    path = shader_path(name)
+    path = shader_path(name, shader_dir(ctx))
     found = stages_of(path.read_text(encoding="utf-8"))
     if stages is not None:
         found = [s for s in found if s in stages]
@@ -127,11 +143,21 @@ def compile_program(ctx, name: str, defines: dict | None = None, varyings=None, 
         failed = next((s for s in found if STAGES.get(s, "compute_shader") in lines), None)
         what = f"{failed.lower().removesuffix('_shader')} stage" if failed else "program"
         legend = legends[failed] if failed else legends[found[0]]
-        files = ", ".join(f"source {k} = {p.name}" for k, p in enumerate(legend))
-        log = " | ".join(line for line in lines
+        log = " | ".join(_placed(line, legend) for line in lines
                          if line not in ("GLSL Compiler failed", "GLSL Linker failed")
                          and line not in STAGES.values())
-        raise ReefError(f"{path}: {what} failed to compile or link ({files}): {log}") from None
+        raise ReefError(f"{path}: {what} failed to compile or link: {log}") from None
+
+
+def _placed(line: str, legend: list[Path]) -> str:
+    """A driver log line with its "k:line(column)" places as "file.glsl:line:column"."""
+    def name(match: re.Match) -> str:
+        k = int(match.group(1))
+        if k >= len(legend):
+            return match.group(0)
+        return f"{legend[k].name}:{match.group(2)}:{match.group(3)}"
+
+    return _LOG_PLACE.sub(name, line)
 
 
 def load_program(ctx, name: str, defines: dict | None = None, varyings=None, *,
@@ -139,7 +165,7 @@ def load_program(ctx, name: str, defines: dict | None = None, varyings=None, *,
     """compile_program's program for this variant, compiled on the first request in ``ctx``
     and the same object on every later one. It belongs to the context's cache: do not
     release it (a released one is compiled again on the next request)."""
-    key = (shader_path(name),
+    key = (shader_path(name, shader_dir(ctx)),
            tuple(sorted((str(k), _glsl_value(v)) for k, v in (defines or {}).items())),
            tuple(varyings) if varyings else None,
            frozenset(stages) if stages is not None else None)
@@ -151,6 +177,30 @@ def load_program(ctx, name: str, defines: dict | None = None, varyings=None, *,
     if prog is None or _released(prog):
         prog = cache[key] = compile_program(ctx, name, defines, varyings, stages=stages)
     return prog
+
+
+def recompile_programs(ctx) -> int:
+    """Every program in the context's cache compiled again from its files as they are now.
+    All or none: on the first error (ReefError naming file:line) the cache keeps the
+    programs it had; otherwise the new programs replace them and the old ones are released
+    (the objects built on them, vertex arrays, must be made again). Returns how many."""
+    cache = getattr(ctx, _CACHE_ATTRIBUTE, None) or {}
+    fresh = {}
+    try:
+        for key in list(cache):
+            path, defines, varyings, stages = key
+            fresh[key] = compile_program(ctx, path.stem, dict(defines), varyings,
+                                         stages=tuple(stages) if stages is not None else None)
+    except ReefError:
+        for prog in fresh.values():
+            prog.release()
+        raise
+    for key, prog in fresh.items():
+        old = cache[key]
+        cache[key] = prog
+        if not _released(old):
+            old.release()
+    return len(fresh)
 
 
 def _released(prog) -> bool:

@@ -22,7 +22,7 @@ PLAIN_STAGES = ("VERTEX_SHADER", "FRAGMENT_SHADER")
 
 
 class BasePass:
-    def __init__(self, ctx, reef: ReefData):
+    def __init__(self, ctx, reef: ReefData, geometry_cache: dict | None = None):
         self.ctx = ctx
         self.reef = reef
         b = reef.batches
@@ -37,7 +37,8 @@ class BasePass:
             if not len(mine):
                 continue
             members = {int(i): reef.batch_members(int(i)) for i in mine}
-            self.species.append(SpeciesDraw(ctx, reef, sid, members, programs))
+            self.species.append(SpeciesDraw(ctx, reef, sid, members, programs,
+                                            geometry_cache))
         self.batch_edge = np.zeros(len(self.batch_species))
         for sp in self.species:
             for bi, edge in sp.geom.batch_edge_max.items():

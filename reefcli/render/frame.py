@@ -48,12 +48,16 @@ class Frame:
 class Renderer:
     def __init__(self, ctx, reef: ReefData, *, tips: bool = True, impostors: bool = True,
                  terrain: bool = True, snow_flakes: int = SNOW_FLAKES,
-                 impostor_tip_texels: float = IMPOSTOR_TIP_TEXELS):
+                 impostor_tip_texels: float = IMPOSTOR_TIP_TEXELS,
+                 geometry_cache: dict | None = None):
+        """``geometry_cache``: a dict kept by a caller that makes renderers again (the
+        preview, after an edit): species whose base-mesh geometry is unchanged are taken
+        from it instead of being built again."""
         self.ctx = ctx
         self.impostor_tip_texels = float(impostor_tip_texels)
         self.reef = reef
         self.block = FrameBlock(ctx)
-        self.base_pass = BasePass(ctx, reef)
+        self.base_pass = BasePass(ctx, reef, geometry_cache)
         self.water, self.snow = WaterPass(ctx), SnowPass(ctx, snow_flakes)
         self.god_rays, self.tone_map = GodRaysPass(ctx), ToneMapPass(ctx)
         self.terrain = Terrain(ctx, reef.depth, reef.pixel_size) if terrain else None
@@ -144,21 +148,36 @@ class Renderer:
     def render(self, camera: Camera, t: float = 0.0, look: Look | None = None,
                expand: bool = True, keep_hdr: bool = False, base=None,
                tips: bool | None = None, profile: bool = False,
-               read_image: bool = True) -> Frame:
+               read_image: bool = True, impostors: bool = True, terrain: bool = True,
+               species: np.ndarray | None = None,
+               lod_size: tuple[int, int] | None = None) -> Frame:
         """``expand=False``: base meshes only (factor 1, no displacement, no tips unless
         ``tips``). ``base``: another drawer of the base meshes (PlainReef, the benchmark's
         full geometry). ``profile``: wait for the GPU after each pass and report each pass's
         wall time (stats["pass_ms"]; slows the frame a little). ``read_image=False``: no
-        read-back (frame.image empty), for timing frames as an interactive viewer would."""
+        read-back (frame.image empty), for viewers that show the image target themselves
+        (frame_targets). ``impostors``/``terrain``: those passes on or off for this frame.
+        ``species`` (bool per ``reef.species``): only those species' batches and tips.
+        ``lod_size``: the image size the impostor level is chosen for (default the
+        camera's): a frame drawn smaller while the camera moves keeps the still frame's
+        impostors instead of baking new ones."""
         look = look or Look()
         if not expand:
             look = replace(look, max_factor=1)
         ctx = self.ctx
         targets = self._target((camera.width, camera.height))
         visible = self.visible_batches(camera)
-        use_impostors = self.impostors is not None and expand and base is None
+        tip_types = None
+        if species is not None:
+            species = np.asarray(species, bool)
+            visible &= species[self.batch_species]
+            tip_types = self.tip_species_mask(species) if self.tips is not None else None
+        use_impostors = (self.impostors is not None and expand and base is None
+                         and impostors)
         draw_tips = self.tips is not None and (expand if tips is None else tips)
-        fade, bake_ms = self._bake_impostors(camera, visible) if use_impostors else (None, 0.0)
+        lod_camera = camera if lod_size is None else camera.with_size(*lod_size)
+        fade, bake_ms = (self._bake_impostors(lod_camera, visible) if use_impostors
+                         else (None, 0.0))
         clock = FrameClock(ctx)
         frame = PassFrame(ctx, camera, t, look, targets, self.block, {} if profile else None)
         self._begin(frame)
@@ -171,8 +190,8 @@ class Renderer:
         if draw_tips:
             self.tips.cull(camera)
             with frame.counted("tips"):
-                self.tips.draw(camera, t, look)
-        if self.terrain is not None:
+                self.tips.draw(camera, t, look, tip_types)
+        if self.terrain is not None and terrain:
             self._draw_terrain(frame)
         impostors_drawn = 0
         if use_impostors:
@@ -193,7 +212,7 @@ class Renderer:
             ctx.finish()
             image = np.zeros((0, 0, 3), np.uint8)
         wall_ms = clock.ms()
-        tip_stats = self.tips.stats() if draw_tips else None
+        tip_stats = self.tips.stats(tip_types) if draw_tips else None
         times = {"impostor_bake_ms": bake_ms, "frame_cpu_ms": cpu_ms, "frame_wall_ms": wall_ms,
                  "frame_gpu_ms": clock.gpu_ms()}
         result = Frame(image, self._stats(frame, visible, drawn, fade, drew, tip_stats,
@@ -202,6 +221,18 @@ class Renderer:
             result.hdr = _flipped(targets.hdr.read(), np.float32, 4, camera)
             result.depth = _flipped(targets.depth.read(), np.float32, None, camera)
         return result
+
+    def frame_targets(self, size: tuple[int, int]) -> FrameTargets:
+        """The targets frames of this size draw into (``image``: the tone-mapped frame,
+        ``depth``: the scene's depth), kept between frames."""
+        return self._target(size)
+
+    def tip_species_mask(self, species: np.ndarray) -> np.ndarray:
+        """Per tip type, whether its species (the type name's "<species>:" prefix) is in
+        ``species`` (bool per ``reef.species``)."""
+        names = [str(n).split(":", 1)[0] for n in self.reef.atlas["tip_types"]]
+        shown = {sid for sid, on in zip(self.reef.species, species, strict=True) if on}
+        return np.array([n in shown for n in names], bool)
 
     def _bake_impostors(self, camera: Camera, visible: np.ndarray) -> tuple[np.ndarray, float]:
         """The farthest level: batches small on screen become impostors, with a dithered band

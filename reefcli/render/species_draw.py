@@ -16,14 +16,24 @@ GL_SRGB8 = 0x8C41
 class SpeciesDraw:
     """A species' buffers, maps and material uniforms."""
 
-    def __init__(self, ctx, reef: ReefData, sid: str, members_by_batch: dict, program):
+    def __init__(self, ctx, reef: ReefData, sid: str, members_by_batch: dict, program,
+                 geometry_cache: dict | None = None):
         import moderngl
 
         variant, scale = reef.variant_and_scale(sid)
         self.sid = sid
         self.reef_arrays = reef.decoded[sid]
-        self.geom = species_geometry(sid, reef.decoded[sid], members_by_batch, reef.pop,
-                                     np.asarray(reef.z), variant, scale)
+        key = None
+        if geometry_cache is not None:
+            key = geometry_key(reef, sid, members_by_batch, variant, scale)
+            self.geom = geometry_cache.get(key)
+        if key is None or self.geom is None:
+            self.geom = species_geometry(sid, reef.decoded[sid], members_by_batch, reef.pop,
+                                         np.asarray(reef.z), variant, scale)
+            if geometry_cache is not None:
+                for old in [k for k in geometry_cache if k[0] == sid]:
+                    del geometry_cache[old]  # one entry per species: the latest
+                geometry_cache[key] = self.geom
         self.buffers = SpeciesBuffers(ctx, self.geom, *program)
         skin = reef.skins.get(sid)
         look = reef.looks.get(sid)
@@ -70,3 +80,23 @@ class SpeciesDraw:
         self.buffers.release()
         self.param.release()
         self.albedo.release()
+
+
+def geometry_key(reef: ReefData, sid: str, members_by_batch: dict, variant: np.ndarray,
+                 scale: np.ndarray) -> tuple[str, str]:
+    """What species_geometry reads, hashed: the species' decoded arrays and its members'
+    batches, places, variants and scales."""
+    import hashlib
+
+    h = hashlib.blake2b(digest_size=16)
+    for name in sorted(reef.decoded[sid]):
+        a = np.ascontiguousarray(reef.decoded[sid][name])
+        h.update(name.encode() + str(a.dtype).encode() + str(a.shape).encode())
+        h.update(a.tobytes())
+    for b in sorted(members_by_batch):
+        m = np.asarray(members_by_batch[b], np.int64)
+        h.update(np.int64(b).tobytes() + m.tobytes())
+        for column in (reef.pop.x, reef.pop.y, reef.pop.yaw, np.asarray(reef.z), variant,
+                       scale):
+            h.update(np.ascontiguousarray(np.asarray(column)[m]).tobytes())
+    return sid, h.hexdigest()

@@ -156,9 +156,12 @@ class TipPass:
         culler.run(camera)
         self._culled = culler
 
-    def draw(self, camera, time: float = 0.0, look: Look | None = None) -> None:
+    def draw(self, camera, time: float = 0.0, look: Look | None = None,
+             types: np.ndarray | None = None) -> None:
         """Pass 2: per LOD one multi-draw of the type commands, counts taken on the GPU.
-        ``look`` (default Look()) carries the water, --lod-colors and --wireframe."""
+        ``look`` (default Look()) carries the water, --lod-colors and --wireframe. ``types``
+        (bool per tip type): only those types' commands are drawn (the preview's species
+        filter), one multi-draw per run of shown types."""
         if self._culled is None:
             self.cull(camera)
         ctx, program = self.ctx, self.program
@@ -169,10 +172,13 @@ class TipPass:
         self.instance_buffer.bind_to_storage_buffer(0)
         self.colors.bind_to_storage_buffer(6)
         ctx.enable(ctx.DEPTH_TEST)
-        types = self.atlas.types
+        n = self.atlas.types
+        runs = [(0, n)] if types is None else _runs(np.asarray(types, bool))
         for lod, vao in enumerate(self._culled.vertex_arrays):
             _set(program, "u_lod", lod)
-            vao.render_indirect(self.commands, ctx.TRIANGLES, count=types, first=lod * types)
+            for first, count in runs:
+                vao.render_indirect(self.commands, ctx.TRIANGLES, count=count,
+                                    first=lod * n + first)
 
     def draw_range(self, first: int, count: int, lod: int | None = None,
                    min_scale: float = 0.0) -> int:
@@ -228,11 +234,14 @@ class TipPass:
         data = np.frombuffer(self.commands.read(), np.uint32)
         return data.reshape(self.atlas.lods, self.atlas.types, 5)
 
-    def stats(self) -> dict:
-        """Visible instances per LOD after the last cull (reads the commands back)."""
+    def stats(self, types: np.ndarray | None = None) -> dict:
+        """Visible instances per LOD after the last cull (reads the commands back), of the
+        ``types`` shown (bool per tip type; default all)."""
         if self._culled is None:
             raise ReefError("tip stats: no cull has run yet (call cull(camera) first)")
         visible = self.commands_array()[:, :, 1].astype(np.int64)
+        if types is not None:
+            visible = visible * np.asarray(types, bool)[None, :]
         per_lod = visible.sum(axis=1)
         return {"method": self._culled.name, "instances": self.count,
                 "visible": int(per_lod.sum()), "culled": self.count - int(per_lod.sum()),
@@ -259,3 +268,9 @@ class TipPass:
         for obj in (self.vbo, self.ibo, self.instance_buffer, self.bounds, self.ranges,
                     self.colors, self.commands, self.frame):
             obj.release()
+
+
+def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
+    """(first, count) of each run of True in ``mask``."""
+    edges = np.flatnonzero(np.diff(np.r_[0, mask.astype(np.int8), 0]))
+    return [(int(a), int(b - a)) for a, b in zip(edges[::2], edges[1::2], strict=True)]

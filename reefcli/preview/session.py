@@ -1,0 +1,209 @@
+"""One preview session: the window's loop. Each turn reads the input (the person's, or the
+script's), applies the live loop's edits, moves the camera, renders the reef with the same
+Renderer as `reefcli render` into its offscreen targets, shows the image in the window, then
+the HUD and help panels over it.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from pathlib import Path
+
+import numpy as np
+
+from reefcli.errors import ReefError
+from reefcli.preview import commands
+from reefcli.preview.hud import hud_lines, hud_numbers
+from reefcli.preview.keys import help_lines
+from reefcli.preview.overlay import Overlay
+from reefcli.preview.rig import SwimRig
+from reefcli.preview.state import FrameRate, SpeciesFilter, Toggles, look_for, render_size
+
+
+class Session:
+    def __init__(self, args, window, report, started: float | None = None):
+        from reefcli.gl.programs import use_shader_dir
+
+        self.args, self.window, self.report = args, window, report
+        self.started = time.perf_counter() if started is None else started
+        self.first_frame_s: float | None = None
+        self.work = Path(args.work)
+        self.ctx = window.ctx
+        use_shader_dir(self.ctx, args.shaders)
+        self.toggles = Toggles()
+        self.geometry_cache: dict = {}
+        self.errors: dict[str, str] = {}
+        self.note: str | None = None
+        self.rebuild = None
+        self.rebuilds: list[dict] = []
+        self.pending_simulation = False
+        self.last_stats: dict | None = None
+        self.last_pick: dict | None = None
+        self.last_moving = False
+        self.last_camera = None
+        self.clock = 0.0
+        self.rate = FrameRate()
+        self.quit = False
+        self.renderer = None
+        self.load()
+        self.view_name = args.view or "seabed-1"
+        if self.view_name not in self.views:
+            raise ReefError(f"--view {self.view_name!r}: no such view in "
+                            f"{self.work / 'views.json'} (it has {', '.join(self.views)})")
+        self.rig = SwimRig.from_view(self.views[self.view_name], self.bed, self.extent)
+        self.overlay = Overlay(self.ctx)
+        self.watcher = None
+        if args.watch:
+            from reefcli.preview.live import Watcher
+
+            self.watcher = Watcher(commands.watched_folders(self))
+
+    # -- the reef ------------------------------------------------------------------------------
+    def load(self) -> None:
+        """Read the workspace and put the reef on the GPU (again, after a rebuild: species
+        whose geometry did not change are reused from the cache)."""
+        from reefcli.render.scene import load_reef
+        from reefcli.render.views import ensure_views
+        from reefcli.terrain.depth import seabed_depth, seabed_z
+
+        self.reef = reef = load_reef(self.work)
+        self.upload()
+        self.views = ensure_views(self.work, reef)
+        bed = seabed_depth(reef.depth)
+        size = reef.pixel_size
+        self.bed = lambda x, y: float(seabed_z(bed, size, np.array([x]), np.array([y]))[0])
+        rows, cols = reef.depth.shape
+        self.extent = (0.0, 0.0, cols * size, rows * size)
+        previous = getattr(self, "filter", None)
+        self.filter = SpeciesFilter(list(reef.species))
+        if previous is not None and previous.current in reef.species:
+            self.filter.set(previous.mode, previous.current)
+
+    def upload(self) -> None:
+        """A new Renderer for the reef (its passes on the programs as they are now), and
+        the picker over its meshes."""
+        from reefcli.preview.pick import Picker
+        from reefcli.render.frame import Renderer
+
+        renderer = Renderer(self.ctx, self.reef, geometry_cache=self.geometry_cache)
+        if self.renderer is not None:
+            self.renderer.release()
+        self.renderer = renderer
+        self.picker = Picker(self.reef, renderer.base_pass.species,
+                             self.work / "environment.exr")
+
+    # -- the loop ------------------------------------------------------------------------------
+    def run(self, player=None) -> dict:
+        import moderngl
+
+        from reefcli.render.look import Look
+        from reefcli.render.run import visibility_m
+
+        self.far = visibility_m(Look())
+        start, last = None, time.perf_counter()
+        try:
+            while not self.quit and not self.window.should_close:
+                self.window.poll()
+                now = time.perf_counter()
+                dt, last = min(now - last, 0.25), now
+                elapsed = 0.0 if start is None else now - start
+                after = commands.play(self, player, elapsed) if player is not None else []
+                pressed, look, scroll, clicks = self.window.input.take()
+                for name in pressed:
+                    commands.press(self, name)
+                commands.live(self)
+                self.rig.update(dt, self.window.input.held, look, scroll)
+                if not self.toggles.paused:
+                    self.clock += dt
+                self.draw_frame(clicks, after)
+                if start is None:
+                    start = time.perf_counter()  # the script counts from the first frame
+        except KeyboardInterrupt:
+            pass
+        except moderngl.Error as exc:
+            self.report.warn(f"the OpenGL context was lost ({exc}); the preview ends")
+        finally:
+            self.close()
+        return hud_numbers(self)
+
+    def draw_frame(self, clicks, after) -> None:
+        import moderngl
+
+        window = self.window.size
+        moving = self.rig.moved
+        size = render_size(window, moving)
+        camera = self.rig.camera(*size, self.far)
+        look = look_for(self.toggles, moving)
+        t = self.toggles
+        frame = self.renderer.render(
+            camera, self.clock, look, expand=not t.base_only,
+            tips=t.tips and not t.base_only, impostors=t.impostors, terrain=t.terrain,
+            species=self.filter.mask(), read_image=False, lod_size=window)
+        error = self.ctx.error
+        if error != "GL_NO_ERROR":
+            raise moderngl.Error(f"the driver reported {error} after the frame")
+        self.last_stats, self.last_moving, self.last_camera = frame.stats, moving, camera
+        targets = self.renderer.frame_targets(size)
+        self.ctx.screen.use()
+        self.overlay.frame(targets.image, window)
+        for xy in clicks:
+            self.pick(xy)
+        for action in after:
+            commands.after_frame(self, action)
+        self.rate.tick(time.perf_counter(), frame.stats["frame_wall_ms"])
+        if self.toggles.hud:
+            self.overlay.text("hud", hud_lines(hud_numbers(self)), window, "top-left")
+        if self.toggles.help:
+            lines = [(line, "text") for line in help_lines(list(self.views))]
+            self.overlay.text("help", lines, window, "top-right")
+        self.window.swap()
+        if self.first_frame_s is None:
+            self.first_frame_s = time.perf_counter() - self.started
+
+    # -- what the frame shows ------------------------------------------------------------------
+    def pick(self, xy) -> dict:
+        size = (self.last_camera.width, self.last_camera.height)
+        depth = self.renderer.frame_targets(size).depth.read()
+        depth = np.frombuffer(depth, np.float32).reshape(size[1], size[0])[::-1]
+        self.last_pick = self.picker.pick(self.last_camera, depth, xy, self.window.size,
+                                          self.filter.mask())
+        return self.last_pick
+
+    def screenshot(self, path: Path) -> Path:
+        """The window's reef image (without the HUD and help panels) as a PNG: the frame
+        drawn again, as into the window, into a window-sized framebuffer of its own (the
+        window's own buffer is the platform's to read)."""
+        from reefcli.gl.context import release_framebuffers
+        from reefcli.render.run import write_png
+
+        w, h = self.window.size
+        size = (self.last_camera.width, self.last_camera.height)
+        fbo = self.ctx.simple_framebuffer((w, h), components=4)
+        fbo.use()
+        self.overlay.frame(self.renderer.frame_targets(size).image, (w, h))
+        image = np.frombuffer(fbo.read(components=3), np.uint8).reshape(h, w, 3)[::-1]
+        release_framebuffers(self.ctx, fbo)
+        self.ctx.screen.use()
+        write_png(path, np.ascontiguousarray(image))
+        return path
+
+    def write_stats(self, path: Path) -> None:
+        from reefcli.io.atomic import write_text
+
+        write_text(path, json.dumps(hud_numbers(self), indent=2, default=_plain) + "\n")
+
+    def close(self) -> None:
+        if self.watcher is not None:
+            self.watcher.close()
+        from reefcli.preview.live import Rebuild
+
+        Rebuild.shutdown()
+
+
+def _plain(value):
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, Path):
+        return str(value)
+    raise TypeError(f"not JSON: {type(value).__name__}")
