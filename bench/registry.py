@@ -16,7 +16,7 @@ from collections.abc import Callable
 
 Case = Callable[[bool], dict]
 CASES: dict[str, Case] = {}
-MODULES = ("cases_build", "cases_model", "cases_geometry", "cases_gpu")
+MODULES = ("cases_build", "cases_model", "cases_geometry", "cases_gpu", "cases_preview")
 
 
 def case(fn: Case) -> Case:

@@ -20,7 +20,8 @@ layout(std430, binding = 3) writeonly buffer Streams { uint stream[]; };
 // instances (the type's region in every LOD stream).
 layout(std430, binding = 4) readonly buffer Ranges { int range[]; };
 
-uniform uint u_count;          // instances
+uniform uint u_first;          // the first instance of this dispatch's range
+uniform uint u_count;          // instances in the range
 uniform uint u_types;
 uniform uint u_stream_stride;  // words between one LOD's stream and the next's
 
@@ -44,10 +45,11 @@ shared uint s_base[STREAMS];
 
 void main() {
     // 2D grid so more than 65535 * 256 instances fit in one dispatch.
-    uint i = (gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x) * 256u
+    uint k = (gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x) * 256u
         + gl_LocalInvocationIndex;
+    uint i = u_first + k;
     int slot = -1;
-    if (i < u_count) {
+    if (k < u_count) {
         TipInstance t = tip_inst[i];
         int lod = tip_cull_lod(t);
         if (lod >= 0) slot = lod * int(u_types) + int(tip_type(t));

@@ -85,6 +85,35 @@ def ramp_exr(tmp_path) -> Path:
     return write_depth(tmp_path / "ramp.exr", depth)
 
 
+@pytest.fixture(scope="session")
+def x_display():
+    """A real X server for window tests: Xvfb on a display number it picks itself
+    (-displayfd), 24-bit, 1920x1080. Skipped where Xvfb is not installed, unless
+    REEFCLI_REQUIRE_XVFB is set (CI sets it, after installing Xvfb)."""
+    import os
+    import shutil
+    import subprocess
+
+    binary = shutil.which("Xvfb")
+    if binary is None:
+        if os.environ.get("REEFCLI_REQUIRE_XVFB"):
+            pytest.fail("Xvfb is not installed (REEFCLI_REQUIRE_XVFB is set)")
+        pytest.skip("Xvfb is not installed (Debian: apt-get install xvfb)")
+    read, write = os.pipe()
+    server = subprocess.Popen([binary, "-displayfd", str(write), "-screen", "0",
+                               "1920x1080x24", "-nolisten", "tcp"], pass_fds=(write,),
+                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    os.close(write)
+    with os.fdopen(read) as pipe:
+        number = pipe.readline().strip()
+    if not number:
+        server.kill()
+        pytest.fail("Xvfb did not start")
+    yield f":{number}"
+    server.terminate()
+    server.wait(timeout=10)
+
+
 # -- small workspaces, built once per session; copy one before changing it ------------------
 def run_cli(*args: str):
     """Invoke reefcli in-process and insist it succeeded."""

@@ -13,6 +13,7 @@ def hud_numbers(session) -> dict:
         "frame_ms": round(session.rate.frame_ms, 3),
         "frames": session.rate.frames,
         "first_frame_s": session.first_frame_s,
+        "frame_totals": {k: [n, round(t, 4)] for k, (n, t) in session.rate.totals.items()},
         "primitives": s.get("primitives", 0),
         "batches_drawn": s.get("batches_drawn", 0),
         "batches_culled": s.get("batches_culled", 0),

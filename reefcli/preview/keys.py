@@ -20,7 +20,7 @@ BINDINGS: dict[str, tuple[str, str]] = {
     "c": ("caustics", "water: caustics"),
     "g": ("god_rays", "water: god rays"),
     "n": ("snow", "water: marine snow"),
-    "y": ("filter_mode", "species filter: all / only one / all but one"),
+    "y": ("filter_mode", "species filter: all / only one / all but one / none"),
     "left_bracket": ("filter_previous", "species filter: previous species"),
     "right_bracket": ("filter_next", "species filter: next species"),
     "v": ("save_view", "save the camera as a new view in views.json"),

@@ -151,7 +151,8 @@ class Session:
             self.pick(xy)
         for action in after:
             commands.after_frame(self, action)
-        self.rate.tick(time.perf_counter(), frame.stats["frame_wall_ms"])
+        self.rate.tick(time.perf_counter(), frame.stats["frame_wall_ms"],
+                       "moving" if moving else "full")
         if self.toggles.hud:
             self.overlay.text("hud", hud_lines(hud_numbers(self)), window, "top-left")
         if self.toggles.help:

@@ -14,9 +14,9 @@ from reefcli.render.look import Look
 # into the window), with tessellated edges this many times longer and individuals under this
 # many pixels across left out; the still frame after the move is drawn at full detail.
 MOVING_SCALE = 0.5
-MOVING_QUALITY = 2.0
-MOVING_DETAIL_PIXELS = 3.0
-FILTER_MODES = ("all", "only", "hide")
+MOVING_QUALITY = 2.5
+MOVING_DETAIL_PIXELS = 4.0
+FILTER_MODES = ("all", "only", "hide", "none")  # none: the bare seabed
 STEP_S = 1.0 / 30.0
 
 
@@ -66,30 +66,37 @@ class SpeciesFilter:
         if self.mode == "all" or not self.species:
             return None
         mask = np.zeros(len(self.species), bool)
+        if self.mode == "none":
+            return mask
         mask[self.index] = True
         return mask if self.mode == "only" else ~mask
 
     def describe(self) -> str:
-        if self.mode == "all":
-            return "all species"
+        if self.mode in ("all", "none"):
+            return {"all": "all species", "none": "no species (the seabed)"}[self.mode]
         return f"{'only' if self.mode == 'only' else 'all but'} {self.current}"
 
 
 @dataclass
 class FrameRate:
-    """Frames per second from the time between shown frames (a running mean)."""
+    """Frames per second from the time between shown frames (a running mean), and the
+    session's totals per detail ("full", "moving"): frames and the seconds they took, each
+    frame counted with the time since the one before it."""
 
     fps: float = 0.0
     frame_ms: float = 0.0
     frames: int = 0
     _last: float | None = None
     history: list[float] = field(default_factory=list)
+    totals: dict = field(default_factory=lambda: {"full": [0, 0.0], "moving": [0, 0.0]})
 
-    def tick(self, now: float, frame_ms: float) -> None:
+    def tick(self, now: float, frame_ms: float, detail: str = "full") -> None:
         if self._last is not None:
             dt = max(now - self._last, 1e-6)
             self.fps = 1.0 / dt if self.frames < 2 else 0.8 * self.fps + 0.2 / dt
             self.history.append(dt)
+            self.totals[detail][0] += 1
+            self.totals[detail][1] += dt
         self._last = now
         self.frame_ms = frame_ms
         self.frames += 1

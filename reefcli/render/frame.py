@@ -65,6 +65,8 @@ class Renderer:
         self.batch_species, self.species = base.batch_species, base.species
         self.bbox_min, self.bbox_max = base.bbox_min, base.bbox_max
         self.tips = self._tip_pass() if tips else None
+        self.tip_offsets = self._tip_offsets()
+        self.reach_boxes = self._impostor_boxes()
         self.capture = None
         self.impostors = self._impostor_pass() if impostors else None
         self._targets: dict[tuple[int, int], FrameTargets] = {}
@@ -85,6 +87,32 @@ class Renderer:
         return TipPass(self.ctx, reef.atlas, reef.instances,
                        type_colors=np.asarray(colors, np.float32), min_pixels=TIP_MIN_PIXELS)
 
+    def _tip_offsets(self) -> np.ndarray | None:
+        """Per batch, where its tip instances start ((B + 1,), bake sorts the instances by
+        batch), when every instance belongs to one."""
+        toff = self.reef.batches.get("tip_offsets")
+        if self.tips is None or toff is None:
+            return None
+        toff = np.asarray(toff, np.int64)
+        if len(toff) != len(self.batch_species) + 1 or toff[-1] != self.tips.count:
+            return None
+        return toff
+
+    def tip_ranges(self, camera: Camera, species: np.ndarray | None) -> list | None:
+        """(first, count) runs of the tip instances of the batches whose boxes, grown by
+        their tips' reach, are in the frustum (and of a shown species): the only instances
+        the cull tests. None: test every instance."""
+        if self.tip_offsets is None:
+            return None
+        inside = boxes_in_frustum(self.reach_boxes["bbox_min"], self.reach_boxes["bbox_max"],
+                                  camera.frustum_planes())
+        if species is not None:
+            inside &= species[self.batch_species]
+        edges = np.flatnonzero(np.diff(np.r_[0, inside.astype(np.int8), 0]))
+        toff = self.tip_offsets
+        return [(int(toff[a]), int(toff[b] - toff[a]))
+                for a, b in zip(edges[::2], edges[1::2], strict=True)]
+
     def _impostor_pass(self):
         if not len(self.batch_species):
             return None
@@ -92,7 +120,7 @@ class Renderer:
 
         self.capture = load_program(self.ctx, "base", {"BASE_PLAIN": 1, "CAPTURE_ALBEDO": 1},
                                     stages=PLAIN_STAGES)
-        return ImpostorPass(self.ctx, self._impostor_boxes(), self.draw_impostor_batch)
+        return ImpostorPass(self.ctx, self.reach_boxes, self.draw_impostor_batch)
 
     def _impostor_boxes(self) -> dict:
         """The batch boxes grown to hold the batch's tips (a tip reaches at most its length
@@ -188,7 +216,7 @@ class Renderer:
         # The tip and impostor passes draw plain triangles: polygon-mode lines for them.
         ctx.wireframe = look.wireframe
         if draw_tips:
-            self.tips.cull(camera)
+            self.tips.cull(camera, ranges=self.tip_ranges(camera, species))
             with frame.counted("tips"):
                 self.tips.draw(camera, t, look, tip_types)
         if self.terrain is not None and terrain:
@@ -272,7 +300,8 @@ class Renderer:
         ctx.enable_only(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
         frame.bind_frame()
         with frame.counted("terrain"):
-            self.terrain.draw(frame.look.wireframe)
+            # The look's quality (pixels per tessellated edge) scales the seabed's too.
+            self.terrain.draw(frame.look.wireframe, frame.look.quality / Look().quality)
         ctx.wireframe = frame.look.wireframe
 
     def _stats(self, frame: PassFrame, visible: np.ndarray, drawn: np.ndarray,

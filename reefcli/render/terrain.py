@@ -65,14 +65,16 @@ class Terrain:
     def nbytes(self) -> int:
         return self.vbo.size + self.depth.nbytes
 
-    def draw(self, wireframe: bool = False) -> None:
+    def draw(self, wireframe: bool = False, quality_scale: float = 1.0) -> None:
+        """``quality_scale``: edges that many times longer on screen (coarser) than the
+        terrain's own quality."""
         import moderngl
 
         prog, vao = self._program(wireframe)
         self.texture.use(1)
         set_uniforms(prog, u_depth=1, u_map_size=self.size_m,
                      u_texel=(1.0 / self.depth.shape[1], 1.0 / self.depth.shape[0]),
-                     u_quality=self.quality, u_max_level=float(min(64, 2 * PATCH_CELLS)))
+                     u_quality=self.quality * quality_scale, u_max_level=float(min(64, 2 * PATCH_CELLS)))
         self.ctx.patch_vertices = 4
         vao.render(mode=moderngl.PATCHES)
 

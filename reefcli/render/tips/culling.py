@@ -47,7 +47,9 @@ class ComputeCuller:
         self.vertex_arrays = [vao] * lods
         self.stride = n
 
-    def run(self, camera) -> None:
+    def run(self, camera, ranges=None) -> None:
+        """``ranges``: (first, count) runs of instances to test (the others count as culled;
+        default all), one dispatch each."""
         tips = self.tips
         tips.reset_commands(self.stride)
         if tips.count == 0:
@@ -55,9 +57,13 @@ class ComputeCuller:
         tips.bind_cull_buffers()
         self.streams.bind_to_storage_buffer(3)
         tips.set_cull_uniforms(self.program, camera)
-        self.program["u_count"] = tips.count
         self.program["u_types"] = tips.atlas.types
-        self.program.run(*_dispatch_grid(tips.count))
+        for first, count in ((0, tips.count),) if ranges is None else ranges:
+            if count <= 0:
+                continue
+            self.program["u_first"] = int(first)
+            self.program["u_count"] = int(count)
+            self.program.run(*_dispatch_grid(int(count)))
         ctx = tips.ctx
         ctx.memory_barrier(ctx.COMMAND_BARRIER_BIT | ctx.VERTEX_ATTRIB_ARRAY_BARRIER_BIT
                            | ctx.SHADER_STORAGE_BARRIER_BIT)
@@ -94,7 +100,8 @@ class FeedbackCuller:
         self.framebuffer = ctx.simple_framebuffer((1, 1))
         self.stride = 0
 
-    def run(self, camera) -> None:
+    def run(self, camera, ranges=None) -> None:
+        """Every instance (``ranges`` is for the compute culler; this one tests all)."""
         tips = self.tips
         types = tips.atlas.types
         tips.reset_commands(self.stride)

@@ -149,11 +149,13 @@ class TipPass:
             self._cullers[method] = CULLERS[method](self)
         return self._cullers[method]
 
-    def cull(self, camera, method: str | None = None) -> None:
+    def cull(self, camera, method: str | None = None, ranges=None) -> None:
         """Pass 1 on the GPU: frustum test and LOD choice per instance into the streams and
-        the indirect commands. ``method`` overrides the pass's own for this call."""
+        the indirect commands. ``method`` overrides the pass's own for this call.
+        ``ranges``: (first, count) runs of instances that may be visible (the renderer's
+        batches in the frustum); the others are culled without a test."""
         culler = self.culler(method)
-        culler.run(camera)
+        culler.run(camera, ranges)
         self._culled = culler
 
     def draw(self, camera, time: float = 0.0, look: Look | None = None,
