@@ -44,7 +44,7 @@ def _script(folder: Path, hold_s: float) -> str:
                   f"{t + 2:.1f} hold w {hold_s}",
                   f"{t + 2.2 + hold_s:.1f} stats {folder / f'{name}-b.json'}"]
         t += 3.0 + hold_s
-    return "\n".join(lines + [f"{t:.1f} quit"]) + "\n"
+    return "\n".join([*lines, f"{t:.1f} quit"]) + "\n"
 
 
 def _delta(a: dict, b: dict, detail: str) -> float:

@@ -68,7 +68,7 @@ def test_scripts_parse_and_play_in_order(tmp_path):
                                          "quit"]
     assert actions[1].args == (tmp_path / "a.png",) and actions[3].line == 5
     player = ScriptPlayer(actions)
-    before, after, released = player.due(0.0)
+    before, after, _released = player.due(0.0)
     # The screenshot reads the frame after the view; the key waits for the next frame.
     assert [a.name for a in before] == ["view"] and [a.name for a in after] == ["screenshot"]
     before, after, _ = player.due(0.0)

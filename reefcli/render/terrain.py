@@ -74,7 +74,8 @@ class Terrain:
         self.texture.use(1)
         set_uniforms(prog, u_depth=1, u_map_size=self.size_m,
                      u_texel=(1.0 / self.depth.shape[1], 1.0 / self.depth.shape[0]),
-                     u_quality=self.quality * quality_scale, u_max_level=float(min(64, 2 * PATCH_CELLS)))
+                     u_quality=self.quality * quality_scale,
+                     u_max_level=float(min(64, 2 * PATCH_CELLS)))
         self.ctx.patch_vertices = 4
         vao.render(mode=moderngl.PATCHES)
 
