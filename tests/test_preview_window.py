@@ -212,9 +212,9 @@ def test_the_live_loop_follows_shader_and_species_edits(reef, x_display, tmp_pat
               "18 screenshot restored.png\n" + select("porites_lobata", 18)
               + "18.5 screenshot only-before.png\n19 key y\n19 key y\n"
               "19.5 screenshot none.png\n20 key y\n20 key y\n"
-              "70 screenshot edited.png\n70 stats edited.json\n" + select(
-                  "porites_lobata", 71)
-              + "71.5 screenshot only-after.png\n72 quit\n")
+              "45 screenshot edited.png\n45 stats edited.json\n" + select(
+                  "porites_lobata", 46)
+              + "46.5 screenshot only-after.png\n47 quit\n")
     proc = preview(work, x_display, script, tmp_path, "--watch", "--shaders", shaders,
                    "--species", species, wait=False)
     try:
@@ -257,3 +257,18 @@ def test_the_live_loop_follows_shader_and_species_edits(reef, x_display, tmp_pat
     outside = changed & ~binary_dilation(porites, iterations=2)
     assert outside.mean() < 0.001, outside.sum()  # and nothing else does
     assert data["frames"] > 10
+
+
+def test_ctrl_c_ends_the_preview_cleanly(reef, x_display, tmp_path):
+    import signal
+
+    proc = preview(reef, x_display, "0 view review\n0.2 screenshot up.png\n60 quit\n",
+                   tmp_path, wait=False)
+    try:
+        wait_for(tmp_path / "up.png", proc)
+        proc.send_signal(signal.SIGINT)
+        data = finished(proc, timeout=60)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert data["frames"] >= 1

@@ -7,7 +7,7 @@ from pathlib import Path
 
 from reefcli.errors import ReefError
 from reefcli.preview.keys import BINDINGS, VIEW_KEYS
-from reefcli.preview.state import STEP_S
+from reefcli.preview.state import DETAIL_MODES, STEP_S
 
 TOGGLES = ("hud", "help", "wireframe", "lod_colors", "base_only", "tips", "impostors",
            "terrain", "fog", "caustics", "god_rays", "snow", "pause")
@@ -68,7 +68,14 @@ def _quit(session) -> None:
     session.quit = True
 
 
+def _detail(session) -> None:
+    modes = DETAIL_MODES
+    session.detail = modes[(modes.index(session.detail) + 1) % len(modes)]
+    session.note = f"detail: {session.detail}"
+
+
 _COMMANDS = {
+    "detail": _detail,
     "filter_mode": lambda s: s.filter.cycle_mode(),
     "filter_previous": lambda s: s.filter.step(-1),
     "filter_next": lambda s: s.filter.step(1),
@@ -116,12 +123,31 @@ def after_frame(session, action) -> None:
 
 
 # -- the live loop -------------------------------------------------------------------------------
+def input_folders(session) -> tuple[Path | None, Path | None]:
+    """The species and grammar folders the live loop follows and rebuilds from: those
+    given, else those the workspace was built from (None: the bundled ones)."""
+    args = session.args
+    species, grammars = args.species, args.grammars
+    if species is None or grammars is None:
+        from reefcli.builder.recorded import recorded_args
+
+        try:
+            built = recorded_args(session.work)
+        except ReefError:
+            built = None
+        if built is not None:
+            species = species if species is not None else built.species
+            grammars = grammars if grammars is not None else built.grammars
+    return species, grammars
+
+
 def watched_folders(session) -> dict:
     from reefcli.data import data_dir
 
+    species, grammars = input_folders(session)
     return {"shaders": session.args.shaders or data_dir("shaders"),
-            "species": session.args.species or data_dir("species"),
-            "grammars": session.args.grammars or data_dir("grammars")}
+            "species": species or data_dir("species"),
+            "grammars": grammars or data_dir("grammars")}
 
 
 def live(session) -> None:
@@ -154,10 +180,10 @@ def reload_shaders(session) -> None:
 def _species_edit(session, changed: dict) -> None:
     from reefcli.preview.live import check_edit, edited_species
 
-    args = session.args
+    species, grammars = input_folders(session)
     try:
-        what = edited_species(changed, args.species)
-        needs_simulation = check_edit(session.work, args.species, args.grammars)
+        what = edited_species(changed, species)
+        needs_simulation = check_edit(session.work, species, grammars)
     except ReefError as exc:
         session.errors["species"] = str(exc)
         return
@@ -169,14 +195,14 @@ def _species_edit(session, changed: dict) -> None:
     if session.rebuild is None:
         _start_rebuild(session, what)
     else:
-        session.queued = what  # after the running one
+        session.queued = sorted({*(session.queued or []), *what})  # after the running one
 
 
 def _start_rebuild(session, what: list[str], simulate: bool = False) -> None:
     from reefcli.preview.live import Rebuild
 
-    args = session.args
-    session.rebuild = Rebuild(session.work, args.species, args.grammars, what, simulate)
+    species, grammars = input_folders(session)
+    session.rebuild = Rebuild(session.work, species, grammars, what, simulate)
     session.note = None
 
 
@@ -191,7 +217,7 @@ def _finish_rebuild(session) -> None:
         session.load()
         session.rebuilds.append({"species": rebuild.what, **data})
         session.note = f"rebuilt {', '.join(rebuild.what) or 'the reef'}"
-    queued = getattr(session, "queued", None)
+    queued = session.queued
     if queued is not None:
         session.queued = None
         _start_rebuild(session, queued)

@@ -22,6 +22,7 @@ def hud_numbers(session) -> dict:
         "camera": {**rig.view(), "depth_m": round(rig.depth_m, 4)},
         "view": session.view_name,
         "detail": "moving" if session.last_moving else "full",
+        "detail_mode": session.detail,
         "render_size": list(s.get("size", [0, 0])),
         "window_size": list(session.window.size),
         "time_s": round(session.clock, 4),

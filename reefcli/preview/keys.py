@@ -23,6 +23,7 @@ BINDINGS: dict[str, tuple[str, str]] = {
     "y": ("filter_mode", "species filter: all / only one / all but one / none"),
     "left_bracket": ("filter_previous", "species filter: previous species"),
     "right_bracket": ("filter_next", "species filter: next species"),
+    "m": ("detail", "detail: lower while moving (auto) / always lower / always full"),
     "v": ("save_view", "save the camera as a new view in views.json"),
     "space": ("pause", "pause / run the animation clock"),
     "period": ("step", "step the paused clock by one frame (1/30 s)"),

@@ -10,13 +10,12 @@ grammar folders from a thread; the session reads them between frames.
 
     watcher = Watcher({"shaders": dir, "species": dir, "grammars": dir})
     changed = watcher.take()              # {"species": {paths}, ...}, drained
-    rebuild = Rebuild(work, species_dir, grammars_dir, simulate=False)
-    rebuild.done() -> result dict (or raises ReefError with the build's message)
+    rebuild = Rebuild(work, species_dir, grammars_dir, ["porites_lobata"])
+    rebuild.ready() and rebuild.result()  # what it redid, or ReefError with the message
 """
 
 from __future__ import annotations
 
-import concurrent.futures
 import multiprocessing
 import queue
 import threading
@@ -128,42 +127,54 @@ def rebuild_worker(work: str, species_dir: str | None, grammars_dir: str | None,
 
 class Rebuild:
     """One rebuild in a worker process of its own (spawned: the window's GL context and
-    threads stay in this one)."""
-
-    _pool: concurrent.futures.ProcessPoolExecutor | None = None
+    threads stay in this one). The window can end while it runs: stop() ends it, and the
+    workspace keeps what the last finished stage wrote (stages write by rename and record
+    themselves once done)."""
 
     def __init__(self, work: Path, species_dir, grammars_dir, what: list[str],
                  simulate: bool = False):
+        ctx = multiprocessing.get_context("spawn")
         self.what = what
         self.simulate = simulate
-        pool = Rebuild.pool()
-        self.future = pool.submit(rebuild_worker, str(work),
-                                  None if species_dir is None else str(species_dir),
-                                  None if grammars_dir is None else str(grammars_dir),
-                                  simulate)
-
-    @classmethod
-    def pool(cls) -> concurrent.futures.ProcessPoolExecutor:
-        if cls._pool is None:
-            cls._pool = concurrent.futures.ProcessPoolExecutor(
-                max_workers=1, mp_context=multiprocessing.get_context("spawn"))
-        return cls._pool
-
-    @classmethod
-    def shutdown(cls) -> None:
-        if cls._pool is not None:
-            cls._pool.shutdown(wait=False, cancel_futures=True)
-            cls._pool = None
+        self._receive, send = ctx.Pipe(duplex=False)
+        # Not a daemon: the build's decode and bake start worker processes of their own.
+        self._process = ctx.Process(
+            target=_worker_main, name="reefcli-rebuild",
+            args=(send, str(work), None if species_dir is None else str(species_dir),
+                  None if grammars_dir is None else str(grammars_dir), simulate))
+        self._process.start()
+        send.close()
 
     def ready(self) -> bool:
-        return self.future.done()
+        return self._receive.poll() or not self._process.is_alive()
 
     def result(self) -> dict:
         """The worker's result; ReefError with its message when the build failed."""
-        try:
-            data = self.future.result()
-        except Exception as exc:  # the worker died: report it, keep the window
-            raise ReefError(f"the rebuild failed: {type(exc).__name__}: {exc}") from None
+        data = None
+        if self._receive.poll(5.0):
+            try:
+                data = self._receive.recv()
+            except EOFError:
+                data = None
+        self._process.join(timeout=10.0)
+        if data is None:
+            raise ReefError(f"the rebuild worker ended without a result (exit code "
+                            f"{self._process.exitcode})")
         if "error" in data:
             raise ReefError(data["error"])
         return data
+
+    def stop(self) -> None:
+        if self._process.is_alive():
+            self._process.terminate()
+            self._process.join(timeout=5.0)
+        self._receive.close()
+
+
+def _worker_main(send, work, species_dir, grammars_dir, simulate) -> None:
+    try:
+        data = rebuild_worker(work, species_dir, grammars_dir, simulate)
+    except Exception as exc:  # a bug in the worker: reported in the window, not a traceback
+        data = {"error": f"the rebuild failed: {type(exc).__name__}: {exc}"}
+    send.send(data)
+    send.close()

@@ -66,14 +66,19 @@ def run(args: PreviewArgs, report: Reporter) -> Result:
     except NoDisplay as exc:
         raise NoDisplay(f"{exc}: the preview needs a window; `reefcli render {args.work} "
                         f"--view NAME` writes stills without one") from None
+    session = None
     try:
         from reefcli.preview.session import Session
 
         session = Session(args, window, report, started=t0)
         data = session.run(ScriptPlayer(actions) if actions else None)
+    except KeyboardInterrupt:  # Ctrl+C while the reef loads: the window closes, exit 0
+        if session is not None:
+            session.close()
+        data = {"frames": 0, "first_frame_s": None, "interrupted": True}
     finally:
         window.close()
-    history = session.rate.history
+    history = session.rate.history if session is not None else []
     data["mean_fps"] = len(history) / sum(history) if history else 0.0
     return Result(data, summary)
 

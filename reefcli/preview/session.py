@@ -38,6 +38,8 @@ class Session:
         self.rebuild = None
         self.rebuilds: list[dict] = []
         self.pending_simulation = False
+        self.queued: list[str] | None = None  # species edited while a rebuild ran
+        self.detail = "auto"  # state.DETAIL_MODES
         self.last_stats: dict | None = None
         self.last_pick: dict | None = None
         self.last_moving = False
@@ -131,7 +133,7 @@ class Session:
         import moderngl
 
         window = self.window.size
-        moving = self.rig.moved
+        moving = self.rig.moved if self.detail == "auto" else self.detail == "interactive"
         size = render_size(window, moving)
         camera = self.rig.camera(*size, self.far)
         look = look_for(self.toggles, moving)
@@ -197,9 +199,9 @@ class Session:
     def close(self) -> None:
         if self.watcher is not None:
             self.watcher.close()
-        from reefcli.preview.live import Rebuild
-
-        Rebuild.shutdown()
+        if self.rebuild is not None:
+            self.rebuild.stop()
+            self.rebuild = None
 
 
 def _plain(value):

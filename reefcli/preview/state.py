@@ -17,6 +17,8 @@ MOVING_SCALE = 0.5
 MOVING_QUALITY = 2.5
 MOVING_DETAIL_PIXELS = 4.0
 FILTER_MODES = ("all", "only", "hide", "none")  # none: the bare seabed
+# auto: the lower detail while the camera moves; interactive: always; full: never.
+DETAIL_MODES = ("auto", "interactive", "full")
 STEP_S = 1.0 / 30.0
 
 
