@@ -48,6 +48,8 @@ def digests(root: Path) -> dict[str, str]:
     out = {}
     for path in sorted(p for p in root.rglob("*") if p.is_file()):
         name = path.relative_to(root).as_posix()
+        if "/cache/" in f"/{name}":  # the renderer's cache: not an output (see below)
+            continue
         data = (_normalised_manifest(path, root) if path.name == "manifest.json"
                 else path.read_bytes())
         out[name] = hashlib.sha256(data).hexdigest()
@@ -83,3 +85,14 @@ def test_every_output_file_is_unchanged(built):
     changed = sorted(k for k in set(found) & set(expected) if found[k] != expected[k])
     assert (missing, extra, changed) == ([], [], []), (
         f"missing: {missing}; new: {extra}; changed: {changed}")
+
+
+def test_the_render_cache_changes_no_frame(built, tmp_path):
+    """reefcli render keeps the renderer's geometry in WORK/cache/geometry; a frame drawn
+    from the cache is the frame drawn without it, byte for byte."""
+    work = built / "reef"
+    cache = work / "cache" / "geometry"
+    assert sorted(cache.glob("*.npz")), "render wrote no geometry cache"
+    run_cli("render", work, "--view", "seabed-1", "--size", "160x90", "--out",
+            tmp_path / "warm.png", "-q")
+    assert (tmp_path / "warm.png").read_bytes() == (built / "frames" / "seabed-1.png").read_bytes()

@@ -181,3 +181,28 @@ def test_tip_type_runs():
 
     assert _runs(np.array([1, 1, 0, 1, 0, 0, 1], bool)) == [(0, 2), (3, 1), (6, 1)]
     assert _runs(np.zeros(3, bool)) == [] and _runs(np.ones(2, bool)) == [(0, 2)]
+
+
+def test_the_geometry_store_round_trips_and_refuses_a_stale_key(tmp_path):
+    from reefcli.render.geometry_store import GeometryStore
+    from reefcli.render.meshes import SpeciesGeometry
+
+    gen = np.random.default_rng(3)
+    geom = SpeciesGeometry(
+        "porites_lobata", gen.random((12, 14), np.float32),
+        gen.integers(0, 12, (4, 9)).astype(np.uint32), np.array([0, 4]), np.array([0, 12]),
+        gen.random((3, 5), np.float32), np.array([7, 8, 9]),
+        np.array([[36, 3, 0, 0, 0]], np.uint32), {5: (0, 1)}, {5: 0.25}, {5: (0, 3)},
+        np.zeros(3, np.int64), np.full(3, 0.25), gen.random((3, 3)), gen.random((3, 3)) + 1)
+    store = GeometryStore.of_workspace(tmp_path)
+    store.put("porites_lobata", "k1", geom)
+    back = store.get("porites_lobata", "k1")
+    for name, value in vars(geom).items():
+        got = getattr(back, name)
+        if isinstance(value, np.ndarray):
+            assert got.dtype == value.dtype and np.array_equal(got, value), name
+        else:
+            assert got == value, name
+    assert store.get("porites_lobata", "k2") is None  # built from something else
+    store.path("porites_lobata").write_bytes(b"not a zip")
+    assert store.get("porites_lobata", "k1") is None

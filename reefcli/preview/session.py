@@ -87,8 +87,10 @@ class Session:
         the picker over its meshes."""
         from reefcli.preview.pick import Picker
         from reefcli.render.frame import Renderer
+        from reefcli.render.geometry_store import GeometryStore
 
-        renderer = Renderer(self.ctx, self.reef, geometry_cache=self.geometry_cache)
+        renderer = Renderer(self.ctx, self.reef, geometry_cache=self.geometry_cache,
+                            geometry_store=GeometryStore.of_workspace(self.work))
         if self.renderer is not None:
             self.renderer.release()
         self.renderer = renderer

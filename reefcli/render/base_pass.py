@@ -22,7 +22,8 @@ PLAIN_STAGES = ("VERTEX_SHADER", "FRAGMENT_SHADER")
 
 
 class BasePass:
-    def __init__(self, ctx, reef: ReefData, geometry_cache: dict | None = None):
+    def __init__(self, ctx, reef: ReefData, geometry_cache: dict | None = None,
+                 geometry_store=None):
         self.ctx = ctx
         self.reef = reef
         b = reef.batches
@@ -38,7 +39,7 @@ class BasePass:
                 continue
             members = {int(i): reef.batch_members(int(i)) for i in mine}
             self.species.append(SpeciesDraw(ctx, reef, sid, members, programs,
-                                            geometry_cache))
+                                            geometry_cache, geometry_store))
         self.batch_edge = np.zeros(len(self.batch_species))
         for sp in self.species:
             for bi, edge in sp.geom.batch_edge_max.items():

@@ -49,15 +49,16 @@ class Renderer:
     def __init__(self, ctx, reef: ReefData, *, tips: bool = True, impostors: bool = True,
                  terrain: bool = True, snow_flakes: int = SNOW_FLAKES,
                  impostor_tip_texels: float = IMPOSTOR_TIP_TEXELS,
-                 geometry_cache: dict | None = None):
+                 geometry_cache: dict | None = None, geometry_store=None):
         """``geometry_cache``: a dict kept by a caller that makes renderers again (the
-        preview, after an edit): species whose base-mesh geometry is unchanged are taken
-        from it instead of being built again."""
+        preview, after an edit); ``geometry_store``: a workspace's GeometryStore on disk
+        (reefcli/render/geometry_store.py). Species whose base-mesh geometry is in either
+        are taken from it instead of being built again."""
         self.ctx = ctx
         self.impostor_tip_texels = float(impostor_tip_texels)
         self.reef = reef
         self.block = FrameBlock(ctx)
-        self.base_pass = BasePass(ctx, reef, geometry_cache)
+        self.base_pass = BasePass(ctx, reef, geometry_cache, geometry_store)
         self.water, self.snow = WaterPass(ctx), SnowPass(ctx, snow_flakes)
         self.god_rays, self.tone_map = GodRaysPass(ctx), ToneMapPass(ctx)
         self.terrain = Terrain(ctx, reef.depth, reef.pixel_size) if terrain else None

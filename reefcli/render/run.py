@@ -74,6 +74,7 @@ def resolve_camera(args: RenderArgs, reef, width: int, height: int, far: float):
 def run(args: RenderArgs, report: Reporter) -> Result:
     from reefcli.gl.context import headless_context
     from reefcli.render.frame import Renderer
+    from reefcli.render.geometry_store import GeometryStore
     from reefcli.render.look import Look
     from reefcli.render.scene import load_reef
 
@@ -87,7 +88,7 @@ def run(args: RenderArgs, report: Reporter) -> Result:
     load_s = time.perf_counter() - t0
     t = time.perf_counter()
     with headless_context() as ctx:
-        renderer = Renderer(ctx, reef)
+        renderer = Renderer(ctx, reef, geometry_store=GeometryStore.of_workspace(args.work))
         upload_s = time.perf_counter() - t
         frame = renderer.render(camera, args.time, look, expand=not args.no_expand)
         error = ctx.error

@@ -17,23 +17,31 @@ class SpeciesDraw:
     """A species' buffers, maps and material uniforms."""
 
     def __init__(self, ctx, reef: ReefData, sid: str, members_by_batch: dict, program,
-                 geometry_cache: dict | None = None):
+                 geometry_cache: dict | None = None, geometry_store=None):
+        """``geometry_cache`` (a dict kept between renderers) and ``geometry_store`` (a
+        reefcli.render.geometry_store.GeometryStore on disk) hold geometry built before,
+        by the key of what it was built from."""
         import moderngl
 
         variant, scale = reef.variant_and_scale(sid)
         self.sid = sid
         self.reef_arrays = reef.decoded[sid]
-        key = None
-        if geometry_cache is not None:
+        geom = key = None
+        if geometry_cache is not None or geometry_store is not None:
             key = geometry_key(reef, sid, members_by_batch, variant, scale)
-            self.geom = geometry_cache.get(key)
-        if key is None or self.geom is None:
-            self.geom = species_geometry(sid, reef.decoded[sid], members_by_batch, reef.pop,
-                                         np.asarray(reef.z), variant, scale)
-            if geometry_cache is not None:
-                for old in [k for k in geometry_cache if k[0] == sid]:
-                    del geometry_cache[old]  # one entry per species: the latest
-                geometry_cache[key] = self.geom
+            geom = geometry_cache.get(key) if geometry_cache is not None else None
+            if geom is None and geometry_store is not None:
+                geom = geometry_store.get(sid, key[1])
+        if geom is None:
+            geom = species_geometry(sid, reef.decoded[sid], members_by_batch, reef.pop,
+                                    np.asarray(reef.z), variant, scale)
+            if geometry_store is not None:
+                geometry_store.put(sid, key[1], geom)
+        if geometry_cache is not None and key not in geometry_cache:
+            for old in [k for k in geometry_cache if k[0] == sid]:
+                del geometry_cache[old]  # one entry per species: the latest
+            geometry_cache[key] = geom
+        self.geom = geom
         self.buffers = SpeciesBuffers(ctx, self.geom, *program)
         skin = reef.skins.get(sid)
         look = reef.looks.get(sid)

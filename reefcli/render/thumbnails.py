@@ -30,6 +30,7 @@ class ThumbnailsArgs:
 def run(args: ThumbnailsArgs, report: Reporter) -> Result:
     from reefcli.gl.context import headless_context
     from reefcli.render.frame import Renderer
+    from reefcli.render.geometry_store import GeometryStore
     from reefcli.render.look import Look
     from reefcli.render.run import parse_size, visibility_m, write_png
     from reefcli.render.scene import load_reef
@@ -48,7 +49,8 @@ def run(args: ThumbnailsArgs, report: Reporter) -> Result:
     look = Look()
     written, frames = {}, {}
     with headless_context() as ctx:
-        renderer = Renderer(ctx, reef, impostors=False)
+        renderer = Renderer(ctx, reef, impostors=False,
+                            geometry_store=GeometryStore.of_workspace(args.work))
         with report.progress(len(names), "thumbnails") as advance:
             for name in names:
                 camera = camera_from_view(views[name], width, height, visibility_m(look))
