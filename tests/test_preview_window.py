@@ -173,7 +173,17 @@ def test_a_click_picks_the_individual_under_it(reef, x_display, tmp_path):
     views["target"] = {"position": list(eye), "yaw": 90.0, "pitch": pitch, "fov": 50.0}
     write_views(work, stored_population(work), views)
     preview(work, x_display, f"0 view target\n0 click {SIZE[0] / 2} {SIZE[1] / 2}\n"
-            "0 stats pick.json\n1 click 5 5\n1 stats sky.json\n2 quit\n", tmp_path)
+            "0 stats pick.json\n0.5 key v\n1 click 5 5\n1 stats sky.json\n1.5 key 1\n"
+            "3.5 stats flown.json\n4 quit\n", tmp_path)
+    # V saved the camera as a new view; 1 flew to the first view of views.json.
+    saved = read_views(work)["view-1"]
+    assert saved["position"] == pytest.approx(list(eye), abs=1e-3)
+    assert saved["pitch"] == pytest.approx(pitch, abs=1e-3) and "auto" not in saved
+    flown = json.loads((tmp_path / "flown.json").read_text())
+    first = next(iter(read_views(work).values()))
+    assert flown["view"] == next(iter(read_views(work)))
+    assert flown["camera"]["position"] == pytest.approx(first["position"], abs=1e-3)
+    assert flown["camera"]["yaw"] == pytest.approx(first["yaw"], abs=1e-3)
     pick = json.loads((tmp_path / "pick.json").read_text())["pick"]
     assert pick["hit"] == "individual" and pick["id"] == int(loaded.pop.id[i])
     assert pick["species"] == "porites_lobata"
@@ -256,7 +266,7 @@ def test_the_live_loop_follows_shader_and_species_edits(reef, x_display, tmp_pat
 
     outside = changed & ~binary_dilation(porites, iterations=2)
     assert outside.mean() < 0.001, outside.sum()  # and nothing else does
-    assert data["frames"] > 10
+    assert data["errors"] == {}
 
 
 def test_ctrl_c_ends_the_preview_cleanly(reef, x_display, tmp_path):
@@ -272,3 +282,31 @@ def test_ctrl_c_ends_the_preview_cleanly(reef, x_display, tmp_path):
         if proc.poll() is None:
             proc.kill()
     assert data["frames"] >= 1
+
+
+def test_an_ecology_edit_waits_for_r_and_a_bad_file_keeps_the_reef(reef, x_display,
+                                                                    tmp_path):
+    work = shutil.copytree(reef, tmp_path / "reef")
+    species = shutil.copytree(Path(reef).parent / "species", tmp_path / "species")
+    script = ("0 view review\n" + still() + "0.5 screenshot before.png\n"
+              "6 stats ecology.json\n11 stats bad.json\n11 screenshot bad.png\n12 quit\n")
+    proc = preview(work, x_display, script, tmp_path, "--watch", "--species", species,
+                   wait=False)
+    path = species / "xenia_umbellata.yaml"
+    text = path.read_text()
+    try:
+        wait_for(tmp_path / "before.png", proc)
+        path.write_text(text.replace("depth_preferred_m: 8.5", "depth_preferred_m: 9.5", 1))
+        wait_for(tmp_path / "ecology.json", proc)
+        path.write_text(text.replace("depth_preferred_m: 8.5", "depth_preferred_m: deep", 1))
+        finished(proc)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    ecology = json.loads((tmp_path / "ecology.json").read_text())
+    assert ecology["note"] == "this edit changes the ecology: press R to simulate again"
+    assert ecology["rebuilds"] == [] and ecology["rebuilding"] is None
+    bad = json.loads((tmp_path / "bad.json").read_text())
+    message = bad["errors"]["species"]
+    assert "xenia_umbellata.yaml" in message and "depth_preferred_m" in message, message
+    assert not differs(image(tmp_path / "before.png"), image(tmp_path / "bad.png")).any()

@@ -20,6 +20,8 @@ from reefcli.preview.overlay import Overlay
 from reefcli.preview.rig import SwimRig
 from reefcli.preview.state import FrameRate, SpeciesFilter, Toggles, look_for, render_size
 
+IDLE_WAIT_S = 0.02  # an idle window (nothing to draw anew) waits this long for input
+
 
 class Session:
     def __init__(self, args, window, report, started: float | None = None):
@@ -44,6 +46,8 @@ class Session:
         self.last_pick: dict | None = None
         self.last_moving = False
         self.last_camera = None
+        self._signature = None  # what the last rendered frame was drawn from
+        self.idle = False
         self.clock = 0.0
         self.rate = FrameRate()
         self.quit = False
@@ -108,7 +112,10 @@ class Session:
         start, last = None, time.perf_counter()
         try:
             while not self.quit and not self.window.should_close:
-                self.window.poll()
+                if self.idle:
+                    self.window.wait(IDLE_WAIT_S)  # until input comes, or a little while
+                else:
+                    self.window.poll()
                 now = time.perf_counter()
                 dt, last = min(now - last, 0.25), now
                 elapsed = 0.0 if start is None else now - start
@@ -138,16 +145,25 @@ class Session:
         moving = self.rig.moved if self.detail == "auto" else self.detail == "interactive"
         size = render_size(window, moving)
         camera = self.rig.camera(*size, self.far)
-        look = look_for(self.toggles, moving)
         t = self.toggles
-        frame = self.renderer.render(
-            camera, self.clock, look, expand=not t.base_only,
-            tips=t.tips and not t.base_only, impostors=t.impostors, terrain=t.terrain,
-            species=self.filter.mask(), read_image=False, lod_size=window)
-        error = self.ctx.error
-        if error != "GL_NO_ERROR":
-            raise moderngl.Error(f"the driver reported {error} after the frame")
-        self.last_stats, self.last_moving, self.last_camera = frame.stats, moving, camera
+        mask = self.filter.mask()
+        # Nothing that the image depends on changed (the clock paused, the camera still):
+        # the last image is shown again and the machine stays idle.
+        signature = (camera, window, self.clock, id(self.renderer), self.filter.describe(),
+                     tuple(v for k, v in vars(t).items() if k not in ("hud", "help")))
+        self.idle = signature == self._signature and not moving
+        if not self.idle:
+            frame = self.renderer.render(
+                camera, self.clock, look_for(t, moving), expand=not t.base_only,
+                tips=t.tips and not t.base_only, impostors=t.impostors, terrain=t.terrain,
+                species=mask, read_image=False, lod_size=window)
+            error = self.ctx.error
+            if error != "GL_NO_ERROR":
+                raise moderngl.Error(f"the driver reported {error} after the frame")
+            self.last_stats, self.last_moving, self.last_camera = frame.stats, moving, camera
+            self._signature = signature
+            self.rate.tick(time.perf_counter(), frame.stats["frame_wall_ms"],
+                           "moving" if moving else "full")
         targets = self.renderer.frame_targets(size)
         self.ctx.screen.use()
         self.overlay.frame(targets.image, window)
@@ -155,8 +171,6 @@ class Session:
             self.pick(xy)
         for action in after:
             commands.after_frame(self, action)
-        self.rate.tick(time.perf_counter(), frame.stats["frame_wall_ms"],
-                       "moving" if moving else "full")
         if self.toggles.hud:
             self.overlay.text("hud", hud_lines(hud_numbers(self)), window, "top-left")
         if self.toggles.help:

@@ -131,6 +131,10 @@ class Window:
     def poll(self) -> None:
         self._glfw.poll_events()
 
+    def wait(self, seconds: float) -> None:
+        """Like poll, after waiting up to ``seconds`` for an event."""
+        self._glfw.wait_events_timeout(seconds)
+
     def swap(self) -> None:
         self._glfw.swap_buffers(self.handle)
 

@@ -31,6 +31,7 @@ from reefcli.render.scene import ReefData
 from reefcli.render.terrain import Terrain
 
 SNOW_FLAKES = 6000
+TARGET_SIZES = 4  # frame sizes whose targets are kept (the preview: still and moving)
 TIP_MIN_PIXELS = 1.0
 # An impostor captures the tips of its batch at least this many texels of its supersampled
 # frames long (inf: none); shorter ones would only alias, far below a pixel on screen.
@@ -273,7 +274,12 @@ class Renderer:
         return fade, (time.perf_counter() - t_bake) * 1e3
 
     def _target(self, size: tuple[int, int]) -> FrameTargets:
+        """The targets of this size, kept for the next frames; a window being resized asks
+        for many sizes, so only the last TARGET_SIZES stay."""
         if size not in self._targets:
+            if len(self._targets) >= TARGET_SIZES:
+                oldest = next(iter(self._targets))
+                self._targets.pop(oldest).release(self.ctx)
             self._targets[size] = FrameTargets.create(self.ctx, size)
         return self._targets[size]
 
