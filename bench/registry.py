@@ -16,7 +16,8 @@ from collections.abc import Callable
 
 Case = Callable[[bool], dict]
 CASES: dict[str, Case] = {}
-MODULES = ("cases_build", "cases_model", "cases_geometry", "cases_gpu", "cases_preview")
+MODULES = ("cases_build", "cases_model", "cases_geometry", "cases_gpu", "cases_preview",
+           "cases_dynamics")
 
 
 def case(fn: Case) -> Case:

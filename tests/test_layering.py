@@ -22,7 +22,7 @@ LAYERS = [
                     "version"}, True),
     ("models", {"species", "site", "schemas", "terrain", "ecology"}, True),
     ("services", {"formats", "geometry", "grammar", "gl"}, True),
-    ("stages", {"simulate", "decode", "bake", "render", "package"}, False),
+    ("stages", {"simulate", "decode", "bake", "render", "package", "dynamics"}, False),
     ("pipeline", {"pipeline", "builder", "preview"}, True),
     ("interface", {"cli", "__main__", "__init__"}, True),  # __init__: the Python API
 ]

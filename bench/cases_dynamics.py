@@ -1,0 +1,73 @@
+"""The soft branches' step (reefcli/dynamics): time per substep for 10k, 100k and 1M control
+points, forces and integration (in parallel over chains) and the collisions inside each
+individual (one pass of the spatial hash), on this machine's cores. Target: 100k points per
+step in <= 5 ms."""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+from registry import case
+
+POINTS_PER_CHAIN = 5
+CHAINS_PER_INDIVIDUAL = 40  # an anemone's tentacles, a sea fan's twigs
+
+
+def _chains(points: int):
+    from reefcli.dynamics.solver import ChainSet
+
+    gen = np.random.default_rng(1)
+    n_chains = points // POINTS_PER_CHAIN
+    individuals = max(1, n_chains // CHAINS_PER_INDIVIDUAL)
+    centre = gen.uniform(0, 200, (individuals, 2))
+    owner = np.sort(np.arange(n_chains) % individuals)  # an individual's chains together
+    base = np.hstack([centre[owner] + gen.normal(0, 0.08, (n_chains, 2)),
+                      np.zeros((n_chains, 1))])
+    k = np.arange(POINTS_PER_CHAIN)[None, :, None]
+    lean = gen.normal(0, 0.004, (n_chains, 1, 3)) * [1, 1, 0]
+    pts = base[:, None, :] + k * (np.array([0, 0, 0.02]) + lean)
+    return ChainSet.from_chains(list(pts), cluster=owner, contact=0.006,
+                                surge_amp=(0.2, 0.05, 0.0),
+                                surge_phase=gen.uniform(0, 6.3, n_chains))
+
+
+def _time_steps(points: int, steps: int) -> dict:
+    from reefcli.dynamics import kernels
+    from reefcli.dynamics.solver import COLLISION_ITERATIONS, Solver
+
+    chains = _chains(points)
+    solver = Solver(chains, period_s=10.0, collisions=False)
+    solver.advance(3)  # compiled (numba's cache) and warm
+    c = chains
+    src = np.array([[100.0, 100.0, 0.1]])
+    k2, radius = np.array([2e-5]), np.array([0.3])
+    forces, contacts = [], []
+    for _ in range(steps):
+        t0 = time.perf_counter()
+        kernels.step(solver.x, solver.v, c.rest, c.chain_start, c.k1, c.kb, c.k3, c.mass,
+                     c.buoyancy, c.length, solver.current, c.surge_amp, c.surge_phase,
+                     solver.omega, solver.t, src, k2, radius, c.contact, solver.h)
+        t1 = time.perf_counter()
+        kernels.collide(solver.x, solver.v, c.cluster_start, c.chain_of, c.pinned,
+                        c.contact, COLLISION_ITERATIONS)
+        t2 = time.perf_counter()
+        solver.steps += 1
+        forces.append(t1 - t0)
+        contacts.append(t2 - t1)
+    return {"forces_ms": round(1e3 * float(np.median(forces)), 3),
+            "collisions_ms": round(1e3 * float(np.median(contacts)), 3),
+            "step_ms": round(1e3 * float(np.median(np.add(forces, contacts))), 3)}
+
+
+@case
+def dynamics_step(quick: bool) -> dict:
+    """Median over 20 substeps (quick: 10k and 100k points, 5 substeps)."""
+    import numba
+
+    sizes = (10_000, 100_000) if quick else (10_000, 100_000, 1_000_000)
+    out = {"threads": numba.get_num_threads()}
+    for n in sizes:
+        for key, value in _time_steps(n, 5 if quick else 20).items():
+            out[f"{n // 1000}k_{key}"] = value
+    return out
