@@ -197,3 +197,24 @@ class Solver:
         c = self.chains
         return float(kernels.energy(self.x, self.v, c.rest, c.chain_start, c.k1, c.kb,
                                     c.mass, c.length))
+
+
+def fit_contact(chains: ChainSet, share: float = 0.9, neighbours: int = 8) -> None:
+    """Lower each point's contact distance to ``share`` of its rest distance to the nearest
+    point it can collide with (same cluster, not its chain neighbour), so the rest pose
+    has no contacts: a decoded anemone's tentacles start closer together than a fixed
+    contact distance, and would otherwise be pushed apart at rest. Exact where that point
+    is among the ``neighbours`` nearest; beyond them the bound is the farthest of those."""
+    from scipy.spatial import cKDTree
+
+    n = len(chains)
+    if n < 2:
+        return
+    k = min(neighbours, n)
+    dist, j = cKDTree(chains.rest).query(chains.rest, k=k)
+    i = np.arange(n)[:, None]
+    same = chains.cluster[j] == chains.cluster[i]
+    adjacent = (chains.chain_of[j] == chains.chain_of[i]) & (np.abs(j - i) <= 1)
+    candidate = np.where(same & ~adjacent, dist, np.inf).min(axis=1)
+    nearest = np.where(np.isfinite(candidate), candidate, dist[:, -1])
+    chains.contact = np.minimum(chains.contact, share * nearest)

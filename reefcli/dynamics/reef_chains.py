@@ -1,0 +1,105 @@
+"""A baked workspace's soft parts as one ChainSet: the decoded control chains of every
+individual of a soft species (its ``dynamics`` section, or its grammar's defaults), posed in
+the world like its base mesh (scaled, turned by its yaw about +z, on the seabed), with the
+physical parameters of its species and the ambient surge where it stands.
+
+    baked = load_baked(work)
+    chains, owner = reef_chains(baked, region=(x0, y0, x1, y1))
+    # owner[c]: the population index of chain c's individual
+
+The surge at an individual: the simulate stage's near-bed orbital velocity there
+(environment.exr), along the site's wave direction, scaled by 1 - shelter, in phase with the
+wave travelling across the reef (k from linear wave theory at that depth).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from reefcli.dynamics.schema import dynamics_section
+from reefcli.dynamics.solver import ChainSet, fit_contact
+from reefcli.dynamics.surge import surge_velocity
+
+
+def travel_deg(direction_from_deg: float) -> float:
+    """The site's wave direction (where waves come from, clockwise from +y) as the angle
+    they travel along, from +x towards +y."""
+    d = math.radians(direction_from_deg)
+    return math.degrees(math.atan2(-math.cos(d), -math.sin(d)))
+
+
+def reef_chains(baked, region: tuple[float, float, float, float] | None = None,
+                individuals: np.ndarray | None = None):
+    """(ChainSet, owner per chain). ``region`` (x0, y0, x1, y1 metres) or ``individuals``
+    (population indices) limit which individuals move; default all soft ones."""
+    from reefcli.ecology.waves import wavenumber
+    from reefcli.formats.environment import read_environment
+    from reefcli.site import resolve_site
+
+    ws = baked.ws
+    site, _path = resolve_site(str(ws.path("inputs", "site.yaml")))
+    period, heading = site.waves.period_s, travel_deg(site.waves.direction_deg)
+    env = read_environment(ws.path("environment.exr"))
+    u_map = np.nan_to_num(env.get("orbital_velocity", np.zeros_like(baked.depth)))
+    pop = baked.pop
+    chains, cluster, owner, params, amps, phases = [], [], [], [], [], []
+    for sp in baked.species:
+        arrays = baked.decoded.get(sp.id)
+        if arrays is None or not len(arrays.get("chain_variant", ())):
+            continue
+        dyn = dynamics_section(sp, ws.path("inputs", "species", f"{sp.id}.yaml"))
+        if not dyn.soft:
+            continue
+        members = baked.individuals(sp.id)
+        keep = np.ones(len(members), bool)
+        if region is not None:
+            x0, y0, x1, y1 = region
+            keep &= (pop.x[members] >= x0) & (pop.x[members] <= x1) \
+                & (pop.y[members] >= y0) & (pop.y[members] <= y1)
+        if individuals is not None:
+            keep &= np.isin(members, individuals)
+        off = np.asarray(arrays["chain_offsets"], np.int64)
+        pts = np.asarray(arrays["chain_points"], np.float64)
+        by_variant: dict[int, list[int]] = {}
+        for c, v in enumerate(np.asarray(arrays["chain_variant"]).tolist()):
+            by_variant.setdefault(int(v), []).append(c)
+        for k in np.flatnonzero(keep).tolist():
+            i = int(members[k])
+            variant, scale = int(arrays["variant"][k]), float(arrays["scale"][k])
+            mine = by_variant.get(variant, [])
+            if not mine:
+                continue
+            cos, sin = math.cos(float(pop.yaw[i])), math.sin(float(pop.yaw[i]))
+            turn = np.array([[cos, -sin, 0.0], [sin, cos, 0.0], [0.0, 0.0, 1.0]])
+            base = np.array([pop.x[i], pop.y[i], baked.z[i]])
+            r, cc = _cell(baked, pop.x[i], pop.y[i], u_map.shape)
+            depth = max(float(np.nan_to_num(baked.depth[r, cc], nan=0.5)), 0.1)
+            amp = surge_velocity(float(u_map[r, cc]), heading, dyn.shelter)
+            k_wave = float(wavenumber(depth, period))
+            h = math.radians(heading)
+            phase = -k_wave * (pop.x[i] * math.cos(h) + pop.y[i] * math.sin(h))
+            for c in mine:
+                chains.append(pts[off[c]:off[c + 1]] * scale @ turn.T + base)
+                cluster.append(i)
+                owner.append(i)
+                params.append((dyn, scale))
+                amps.append(amp)
+                phases.append(phase)
+    if not chains:
+        return ChainSet.from_chains([]), np.zeros(0, np.int64)
+    dyn_rows = [(d.stiffness, d.bending, d.friction, d.point_mass_kg, d.buoyancy,
+                 d.contact_m * s) for d, s in params]
+    k1, kb, k3, mass, buoy, contact = (np.array(col) for col in zip(*dyn_rows, strict=True))
+    out = ChainSet.from_chains(chains, np.array(cluster), k1=k1, kb=kb, k3=k3, mass=mass,
+                               buoyancy=buoy, contact=contact, surge_amp=np.array(amps),
+                               surge_phase=np.array(phases))
+    fit_contact(out)  # no contacts in the rest pose
+    return out, np.array(owner, np.int64)
+
+
+def _cell(baked, x: float, y: float, shape) -> tuple[int, int]:
+    rows, cols = shape
+    size = baked.pixel_size
+    return (int(min(max(y // size, 0), rows - 1)), int(min(max(x // size, 0), cols - 1)))
