@@ -15,7 +15,7 @@ CHAINS_PER_INDIVIDUAL = 40  # an anemone's tentacles, a sea fan's twigs
 
 
 def _chains(points: int):
-    from reefcli.dynamics.solver import ChainSet
+    from reefcli.dynamics.solver import ChainSet, fit_contact
 
     gen = np.random.default_rng(1)
     n_chains = points // POINTS_PER_CHAIN
@@ -27,9 +27,11 @@ def _chains(points: int):
     k = np.arange(POINTS_PER_CHAIN)[None, :, None]
     lean = gen.normal(0, 0.004, (n_chains, 1, 3)) * [1, 1, 0]
     pts = base[:, None, :] + k * (np.array([0, 0, 0.02]) + lean)
-    return ChainSet.from_chains(list(pts), cluster=owner, contact=0.006,
-                                surge_amp=(0.2, 0.05, 0.0),
-                                surge_phase=gen.uniform(0, 6.3, n_chains))
+    chains = ChainSet.from_chains(list(pts), cluster=owner, contact=0.006,
+                                  surge_amp=(0.2, 0.05, 0.0),
+                                  surge_phase=gen.uniform(0, 6.3, n_chains))
+    fit_contact(chains)  # as reef_chains does: no contacts in the rest pose
+    return chains
 
 
 def _time_steps(points: int, steps: int) -> dict:
@@ -38,7 +40,7 @@ def _time_steps(points: int, steps: int) -> dict:
 
     chains = _chains(points)
     solver = Solver(chains, period_s=10.0, collisions=False)
-    solver.advance(3)  # compiled (numba's cache) and warm
+    solver.advance(200)  # compiled (numba's cache), warm, and swaying
     c = chains
     src = np.array([[100.0, 100.0, 0.1]])
     k2, radius = np.array([2e-5]), np.array([0.3])

@@ -31,6 +31,7 @@ from numba import config, njit, prange
 config.THREADING_LAYER = "workqueue"  # as reefcli/simulate/kernels.py: no TBB clash
 
 SOURCE_CORE_M = 0.01  # a flow source's push is that of this distance at any closer one
+COLLIDE_CHUNKS = 16  # fixed parallel runs of clusters (results never depend on the cores)
 
 
 @njit(parallel=True, cache=True, fastmath=False)
@@ -101,17 +102,39 @@ def collide(x, v, cluster_start, chain_of, pinned, contact, iterations):
     than the larger of their contact distances, not neighbours on one chain, bounces (each
     point's velocity towards the other, s, is reflected: v' = v - 2 s) and is pushed apart to
     that distance (a pinned root does not move; its partner takes the whole push). Up to
-    ``iterations`` passes while any pair was found. Returns the contacts handled."""
+    ``iterations`` passes while any pair was found. Returns the contacts handled.
+
+    The clusters go in COLLIDE_CHUNKS fixed runs, each with one set of scratch arrays (sized
+    for its largest cluster); a cluster's outcome does not depend on its run."""
     n_clusters = len(cluster_start) - 1
-    found = np.zeros(n_clusters, np.int64)
-    for c in prange(n_clusters):
-        found[c] = _collide_cluster(x, v, cluster_start[c], cluster_start[c + 1], chain_of,
-                                    pinned, contact, iterations)
+    chunks = min(COLLIDE_CHUNKS, max(n_clusters, 1))
+    found = np.zeros(chunks, np.int64)
+    for ch in prange(chunks):
+        c0 = n_clusters * ch // chunks
+        c1 = n_clusters * (ch + 1) // chunks
+        largest = 2
+        for c in range(c0, c1):
+            largest = max(largest, cluster_start[c + 1] - cluster_start[c])
+        size = 1
+        while size < 2 * largest:
+            size *= 2
+        keys = np.empty((largest, 3), np.int64)
+        slot = np.empty(largest, np.int64)
+        count = np.empty(size + 1, np.int64)
+        fill = np.empty(size, np.int64)
+        order = np.empty(largest, np.int64)
+        total = 0
+        for c in range(c0, c1):
+            total += _collide_cluster(x, v, cluster_start[c], cluster_start[c + 1], chain_of,
+                                      pinned, contact, iterations, keys, slot, count, fill,
+                                      order)
+        found[ch] = total
     return found.sum()
 
 
 @njit(cache=True)
-def _collide_cluster(x, v, a, b, chain_of, pinned, contact, iterations):
+def _collide_cluster(x, v, a, b, chain_of, pinned, contact, iterations, keys, slot, count,
+                     fill, order):
     """One cluster through a spatial hash of cells two contact distances wide, in one fixed
     order: a partner closer than a contact distance lies in the point's cell or in its
     neighbours on the side of the cell's middle the point is on, 8 cells in all."""
@@ -127,13 +150,9 @@ def _collide_cluster(x, v, a, b, chain_of, pinned, contact, iterations):
     size = 1
     while size < 2 * m:
         size *= 2
-    keys = np.empty((m, 3), np.int64)
-    slot = np.empty(m, np.int64)
-    count = np.empty(size + 1, np.int64)
-    order = np.empty(m, np.int64)
     handled = 0
     for _it in range(iterations):
-        count[:] = 0
+        count[:size + 1] = 0
         for q in range(m):
             for k in range(3):
                 keys[q, k] = np.int64(np.floor(x[a + q, k] / cell))
@@ -141,7 +160,7 @@ def _collide_cluster(x, v, a, b, chain_of, pinned, contact, iterations):
             count[slot[q] + 1] += 1
         for s in range(size):
             count[s + 1] += count[s]
-        fill = count[:-1].copy()
+        fill[:size] = count[:size]
         for q in range(m):
             order[fill[slot[q]]] = q
             fill[slot[q]] += 1
