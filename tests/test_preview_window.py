@@ -310,3 +310,13 @@ def test_an_ecology_edit_waits_for_r_and_a_bad_file_keeps_the_reef(reef, x_displ
     message = bad["errors"]["species"]
     assert "xenia_umbellata.yaml" in message and "depth_preferred_m" in message, message
     assert not differs(image(tmp_path / "before.png"), image(tmp_path / "bad.png")).any()
+
+
+def test_fullscreen_at_a_named_view(reef, x_display, tmp_path):
+    preview(reef, x_display, "0 stats start.json\n0 screenshot full.png\n0.5 quit\n",
+            tmp_path, "--fullscreen", "--view", "review")
+    stats = json.loads((tmp_path / "start.json").read_text())
+    assert stats["window_size"] == [1920, 1080]  # the X screen's size, not --size
+    assert stats["view"] == "review"
+    assert stats["camera"]["position"] == pytest.approx(REVIEW["position"])
+    assert image(tmp_path / "full.png").shape == (1080, 1920, 3)
