@@ -11,7 +11,7 @@ import pytest
 from reefcli.errors import ReefError
 from tests.conftest import write_depth
 
-SPECIES = ("heteractis_magnifica", "xenia_umbellata", "porites_lobata")
+SPECIES = ("heteractis_magnifica", "xenia_umbellata", "porites_lobata", "amphiprion_ocellaris")
 
 
 @pytest.fixture(scope="module")
@@ -29,9 +29,11 @@ def baked(tmp_path_factory):
     for sid in SPECIES:
         shutil.copy(data_dir("species") / f"{sid}.yaml", root / "species")
     rows = ["x,y,species,radius,age"]
-    for k, sid in enumerate(SPECIES):
+    for k, sid in enumerate(SPECIES[:3]):
         for y in (3.0, 17.0):
             rows.append(f"{4.0 + 6 * k},{y},{sid},{(0.3, 0.15, 0.5)[k]},5")
+    # Two clown fish at the anemones (x = 4 m), one 20 cm off each.
+    rows += ["4.2,3.0,amphiprion_ocellaris,0.04,2", "4.0,17.2,amphiprion_ocellaris,0.04,2"]
     (root / "initial.csv").write_text("\n".join(rows) + "\n")
     ws = root / "reef"
     run_until(Reef(work=ws, depth=root / "depth.exr", species=root / "species", steps=0,
@@ -106,3 +108,21 @@ def test_the_dynamics_section_takes_its_grammar_defaults_and_reports_errors(tmp_
     fine.parent.mkdir()
     fine.write_text(text + "dynamics:\n  shelter: 0.5\n")
     assert dynamics_section(load_species(fine), fine).shelter == 0.5
+
+
+def test_the_reef_s_clown_fish_keep_to_their_anemones(baked):
+    from reefcli.dynamics.reef_fish import coral_cylinders, reef_school
+
+    school, fish = reef_school(baked, seed=3)
+    assert sorted(baked.species_ids[int(baked.pop.species[i])] for i in fish) == [
+        "amphiprion_ocellaris"] * 2
+    coral, index = coral_cylinders(baked)
+    anemones = set(baked.individuals("heteractis_magnifica").tolist())
+    assert all(int(index[h]) in anemones for h in school.host)  # each has its host
+    hosts = coral[school.host]
+    assert np.hypot(*(school.start[:, :2] - hosts[:, :2]).T).max() < 0.25
+    far = 0.0
+    for _ in range(40):
+        school.run_to(school.t + 0.5)
+        far = max(far, float(np.linalg.norm(school.pos - school.home, axis=1).max()))
+    assert far < 2 * school.params["home_radius"].max()
