@@ -1,7 +1,8 @@
 """The soft branches' step (reefcli/dynamics): time per substep for 10k, 100k and 1M control
 points, forces and integration (in parallel over chains) and the collisions inside each
-individual (one pass of the spatial hash), on this machine's cores. Target: 100k points per
-step in <= 5 ms."""
+individual (one pass of the spatial hash), on this machine's cores; and one position-based
+(XPBD) step of a whole 1/60 s frame, without collisions. Target: 100k points per step in
+<= 5 ms."""
 
 from __future__ import annotations
 
@@ -57,9 +58,17 @@ def _time_steps(points: int, steps: int) -> dict:
         solver.steps += 1
         forces.append(t1 - t0)
         contacts.append(t2 - t1)
+    xpbd = Solver(chains, period_s=10.0, collisions=False, method="xpbd")
+    xpbd.advance(3)
+    frames = []
+    for _ in range(steps):
+        t0 = time.perf_counter()
+        xpbd.advance(1)
+        frames.append(time.perf_counter() - t0)
     return {"forces_ms": round(1e3 * float(np.median(forces)), 3),
             "collisions_ms": round(1e3 * float(np.median(contacts)), 3),
-            "step_ms": round(1e3 * float(np.median(np.add(forces, contacts))), 3)}
+            "step_ms": round(1e3 * float(np.median(np.add(forces, contacts))), 3),
+            "xpbd_frame_ms": round(1e3 * float(np.median(frames)), 3)}
 
 
 @case

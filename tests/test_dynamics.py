@@ -18,17 +18,23 @@ def tentacle(x0: float, y0: float = 0.0, points: int = 6, spacing: float = 0.02,
     return np.hstack([np.full((points, 1), x0), y0 + lean * k, spacing * k]).astype(float)
 
 
-def test_a_chain_keeps_its_rest_shape_without_flow():
+METHODS = ("euler", "xpbd")
+
+
+@pytest.mark.parametrize("method", METHODS)
+def test_a_chain_keeps_its_rest_shape_without_flow(method):
     chains = ChainSet.from_chains([tentacle(0.0), tentacle(0.1, lean=0.01)])
-    solver = Solver(chains)
+    solver = Solver(chains, method=method)
     solver.advance(10_000)
     assert np.abs(solver.x - chains.rest).max() < 1e-9
-    assert solver.t == pytest.approx(10_000 * max_step(chains))
+    step = max_step(chains) if method == "euler" else 1 / 60
+    assert solver.t == pytest.approx(10_000 * step)
 
 
-def test_a_current_bends_it_downstream_and_it_returns():
+@pytest.mark.parametrize("method", METHODS)
+def test_a_current_bends_it_downstream_and_it_returns(method):
     chains = ChainSet.from_chains([tentacle(0.0)])
-    solver = Solver(chains, current=(0.2, 0.0, 0.0), collisions=False)
+    solver = Solver(chains, current=(0.2, 0.0, 0.0), collisions=False, method=method)
     solver.run_to(40.0)
     shift = solver.x - chains.rest
     assert shift[-1, 0] > 0.005  # the tip goes with the current (+x), metres
@@ -40,14 +46,15 @@ def test_a_current_bends_it_downstream_and_it_returns():
     assert np.abs(solver.x - chains.rest).max() < 1e-6
 
 
-def test_a_fish_deflects_only_the_tentacles_it_passes_and_they_recover():
+@pytest.mark.parametrize("method", METHODS)
+def test_a_fish_deflects_only_the_tentacles_it_passes_and_they_recover(method):
     near, far = tentacle(0.0), tentacle(1.0)
     chains = ChainSet.from_chains([near, far], cluster=[0, 1])
 
     def fish(t: float):  # swims along +y past the first tentacle, 3 cm beside its tip
         return np.array([[0.03, -0.5 + 0.5 * t, 0.1]]), np.array([2e-5]), np.array([0.15])
 
-    solver = Solver(chains, sources=fish)
+    solver = Solver(chains, sources=fish, method=method)
     solver.run_to(1.0)  # the fish is level with the near tentacle
     moved = np.linalg.norm(solver.x - chains.rest, axis=1)
     assert moved[:6].max() > 1e-3  # the near one is pushed
@@ -72,6 +79,27 @@ def test_energy_stays_bounded_at_the_largest_step():
     assert peak < 1.5 * start
     with pytest.raises(ReefError, match="over the stable limit"):
         Solver(chains, h=2 * max_step(chains))
+
+
+def test_position_based_steps_are_stable_a_frame_long_and_agree_with_euler():
+    gen = np.random.default_rng(9)
+    chains = ChainSet.from_chains([tentacle(0.05 * i, points=8) for i in range(6)])
+    xpbd = Solver(chains, method="xpbd", collisions=False)  # 1/60 s: ~7x Euler's limit
+    assert xpbd.h > 6 * max_step(chains)
+    xpbd.x[~chains.pinned] += gen.normal(0, 0.004, (int((~chains.pinned).sum()), 3))
+    start = xpbd.energy()
+    peak = start
+    for _ in range(100):
+        xpbd.advance(100)
+        peak = max(peak, xpbd.energy())
+    assert peak <= start * (1 + 1e-9) and xpbd.energy() < 1e-6 * start  # it settles
+    bends = []
+    for method in METHODS:
+        solver = Solver(ChainSet.from_chains([tentacle(0.0)]), current=(0.2, 0.0, 0.0),
+                        collisions=False, method=method)
+        solver.run_to(40.0)
+        bends.append(solver.x[-1, 0] - solver.chains.rest[-1, 0])
+    assert bends[1] == pytest.approx(bends[0], rel=0.05)  # the same steady bend
 
 
 def test_after_collisions_no_two_points_are_closer_than_contact():
@@ -136,7 +164,8 @@ def test_shallow_individuals_sway_more_than_deep_ones():
     assert np.allclose(sheltered, 0.0)
 
 
-def test_the_motion_is_deterministic_and_independent_of_the_frames_drawn():
+@pytest.mark.parametrize("method", METHODS)
+def test_the_motion_is_deterministic_and_independent_of_the_frames_drawn(method):
     import numba
 
     gen = np.random.default_rng(2)
@@ -149,7 +178,7 @@ def test_the_motion_is_deterministic_and_independent_of_the_frames_drawn():
         before = numba.get_num_threads()
         numba.set_num_threads(threads)
         try:
-            solver = Solver(chains, period_s=4.0, checkpoint_every=200)
+            solver = Solver(chains, period_s=4.0, checkpoint_every=200, method=method)
             for t in frames:
                 solver.run_to(t)
             return solver.x.copy()
@@ -166,6 +195,11 @@ def test_the_motion_is_deterministic_and_independent_of_the_frames_drawn():
 def test_a_cluster_is_stored_together():
     with pytest.raises(ReefError, match="the chains of one cluster must be stored together"):
         ChainSet.from_chains([tentacle(0.0), tentacle(0.1), tentacle(0.2)], cluster=[0, 1, 0])
+
+
+def test_an_unknown_integrator_is_refused():
+    with pytest.raises(ReefError, match="integrator 'rk4': expected one of euler, xpbd"):
+        Solver(ChainSet.from_chains([tentacle(0.0)]), method="rk4")
 
 
 @pytest.mark.parametrize("field, value, message", [

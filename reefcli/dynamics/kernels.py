@@ -241,3 +241,81 @@ def energy(x, v, rest, chain_start, k1, kb, mass, length):
                 e += 0.5 * kb[i] * (x[p, k] + rest[i, k] - rest[p, k] - x[i, k]) ** 2
         per[c] = e
     return per.sum()
+
+
+@njit(parallel=True, cache=True)
+def xpbd_step(x, v, rest, chain_start, k1, kb, k3, mass, buoy, current, surge_amp,
+              surge_phase, omega, t, sources, src_k2, src_radius, contact, length, h,
+              iterations):
+    """One substep of ``h`` seconds by extended position-based dynamics (XPBD): stable at
+    any step, so frames can be steps. The external forces (buoyancy, the flow sources) move
+    the velocity; the friction against the water relaxes it towards the water's, by
+    min(h k3 / m, 1) of the difference: eq. 3 exactly while h <= m / k3, and never past the
+    water's velocity (so never unstable) on longer steps, where a current's steady push is
+    then that of m / h instead of k3. The predicted positions are then
+    projected ``iterations`` times, root to tip, onto each link's length (compliance 1/k1)
+    and rest offset (compliance 1/kb): the same springs as ``step`` in the limit of small
+    steps, with XPBD's slight numerical damping."""
+    n_chains = len(chain_start) - 1
+    n_src = sources.shape[0]
+    for c in prange(n_chains):
+        a, b = chain_start[c], chain_start[c + 1]
+        if b - a < 2:
+            continue
+        pred = x[a:b].copy()
+        for i in range(a + 1, b):
+            f0, f1, f2 = 0.0, 0.0, buoy[i] * mass[i]
+            for j in range(n_src):
+                s0 = x[i, 0] - sources[j, 0]
+                s1 = x[i, 1] - sources[j, 1]
+                s2 = x[i, 2] - sources[j, 2]
+                s = np.sqrt(s0 * s0 + s1 * s1 + s2 * s2)
+                if s < src_radius[j] and s > 1e-12:
+                    sc = max(s, max(contact[i], SOURCE_CORE_M))
+                    g = src_k2[j] / (sc * sc) / s
+                    f0 += g * s0
+                    f1 += g * s1
+                    f2 += g * s2
+            wave = np.sin(omega * t + surge_phase[i])
+            relax = min(h * k3[i] / mass[i], 1.0)
+            for k in range(3):
+                flow = current[k] + surge_amp[i, k] * wave
+                fk = f0 if k == 0 else (f1 if k == 1 else f2)
+                v[i, k] += h * fk / mass[i] + relax * (flow - v[i, k])
+                pred[i - a, k] = x[i, k] + h * v[i, k]
+        lam_len = np.zeros(b - a)
+        lam_rest = np.zeros((b - a, 3))
+        for _it in range(iterations):
+            for i in range(a + 1, b):
+                q, p = i - a, i - a - 1
+                wi = 1.0 / mass[i]
+                wp = 0.0 if p == 0 else 1.0 / mass[i - 1]
+                # The link's length.
+                d0 = pred[q, 0] - pred[p, 0]
+                d1 = pred[q, 1] - pred[p, 1]
+                d2 = pred[q, 2] - pred[p, 2]
+                dist = np.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+                if dist > 1e-12 and k1[i] > 0:
+                    alpha = 1.0 / (k1[i] * h * h)
+                    dl = (-(dist - length[i]) - alpha * lam_len[q]) / (wi + wp + alpha)
+                    lam_len[q] += dl
+                    gi, gp = wi * dl / dist, wp * dl / dist
+                    pred[q, 0] += gi * d0
+                    pred[q, 1] += gi * d1
+                    pred[q, 2] += gi * d2
+                    pred[p, 0] -= gp * d0
+                    pred[p, 1] -= gp * d1
+                    pred[p, 2] -= gp * d2
+                # The rest offset from the parent, per axis.
+                if kb[i] > 0:
+                    alpha = 1.0 / (kb[i] * h * h)
+                    for k in range(3):
+                        ck = pred[q, k] - pred[p, k] - (rest[i, k] - rest[i - 1, k])
+                        dl = (-ck - alpha * lam_rest[q, k]) / (wi + wp + alpha)
+                        lam_rest[q, k] += dl
+                        pred[q, k] += wi * dl
+                        pred[p, k] -= wp * dl
+        for i in range(a + 1, b):
+            for k in range(3):
+                v[i, k] = (pred[i - a, k] - x[i, k]) / h
+                x[i, k] = pred[i - a, k]

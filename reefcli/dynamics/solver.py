@@ -6,7 +6,8 @@ physical parameters) and the Solver that steps it (reefcli/dynamics/kernels.py).
     solver.run_to(2.5)                  # the state at t = 2.5 s, whatever ran before
     solver.x                            # (N, 3) positions
 
-Time advances in fixed substeps of ``solver.h`` (at most ``max_step(chains)``), so the state
+Time advances in fixed substeps of ``solver.h`` (semi-implicit Euler, "euler": at most
+``max_step(chains)``; "xpbd": any step, a frame by default), so the state
 at a time is the same however it was reached: ``run_to`` goes back to t = 0 (or the last
 checkpoint at or before t) when asked for an earlier time. Flow sources (fish) are given per
 substep by a callable of the time, so they too are a pure function of t.
@@ -129,19 +130,36 @@ def max_step(chains: ChainSet) -> float:
     return float(SAFETY * limit.min()) if np.isfinite(limit.min()) else 1.0
 
 
+# Integrators by name: "euler" (semi-implicit Euler, substeps under max_step) and "xpbd"
+# (position-based, stable at any step: frame-sized steps, XPBD_STEP by default).
+INTEGRATORS = ("euler", "xpbd")
+XPBD_STEP = 1.0 / 60.0
+XPBD_ITERATIONS = 4
+
+
 class Solver:
     def __init__(self, chains: ChainSet, *, period_s: float = 10.0,
                  current=(0.0, 0.0, 0.0), h: float | None = None,
                  sources: Sources | None = None, collisions: bool = True,
-                 checkpoint_every: int = 0):
+                 checkpoint_every: int = 0, method: str = "euler",
+                 iterations: int = XPBD_ITERATIONS):
         if not period_s > 0:
             raise ReefError(f"dynamics: wave period {period_s} s must be > 0")
+        if method not in INTEGRATORS:
+            raise ReefError(f"dynamics: integrator {method!r}: expected one of "
+                            f"{', '.join(INTEGRATORS)}")
+        if h is not None and not h > 0:
+            raise ReefError(f"dynamics: time step {h} s must be > 0")
         self.chains = chains
-        limit = max_step(chains)
-        if h is not None and h > limit * (1 + 1e-12):
-            raise ReefError(f"dynamics: time step {h:g} s is over the stable limit "
-                            f"{limit:g} s for these chains' stiffness and mass")
-        self.h = float(h if h is not None else limit)
+        self.method, self.iterations = method, int(iterations)
+        if method == "euler":
+            limit = max_step(chains)
+            if h is not None and h > limit * (1 + 1e-12):
+                raise ReefError(f"dynamics: time step {h:g} s is over the stable limit "
+                                f"{limit:g} s for these chains' stiffness and mass")
+            self.h = float(h if h is not None else limit)
+        else:
+            self.h = float(h if h is not None else XPBD_STEP)
         self.omega = 2.0 * math.pi / period_s
         self.current = np.asarray(current, np.float64)
         self.sources = sources
@@ -179,11 +197,18 @@ class Solver:
         for _ in range(int(substeps)):
             t = self.t
             src, k2, radius = self.sources(t) if self.sources is not None else NO_SOURCES
-            kernels.step(self.x, self.v, c.rest, c.chain_start, c.k1, c.kb, c.k3, c.mass,
-                         c.buoyancy, c.length, self.current, c.surge_amp, c.surge_phase,
-                         self.omega, t, np.ascontiguousarray(src, np.float64),
-                         np.ascontiguousarray(k2, np.float64),
-                         np.ascontiguousarray(radius, np.float64), c.contact, self.h)
+            src = np.ascontiguousarray(src, np.float64).reshape(-1, 3)
+            k2 = np.ascontiguousarray(k2, np.float64)
+            radius = np.ascontiguousarray(radius, np.float64)
+            if self.method == "euler":
+                kernels.step(self.x, self.v, c.rest, c.chain_start, c.k1, c.kb, c.k3, c.mass,
+                             c.buoyancy, c.length, self.current, c.surge_amp, c.surge_phase,
+                             self.omega, t, src, k2, radius, c.contact, self.h)
+            else:
+                kernels.xpbd_step(self.x, self.v, c.rest, c.chain_start, c.k1, c.kb, c.k3,
+                                  c.mass, c.buoyancy, self.current, c.surge_amp,
+                                  c.surge_phase, self.omega, t, src, k2, radius, c.contact,
+                                  c.length, self.h, self.iterations)
             if self.collisions and np.any(c.contact > 0):
                 kernels.collide(self.x, self.v, c.cluster_start, c.chain_of, c.pinned,
                                 c.contact, COLLISION_ITERATIONS)
