@@ -71,22 +71,35 @@ def step(x, v, rest, chain_start, k1, kb, k3, mass, buoy, length, current, surge
                 flow = current[k] + surge_amp[i, k] * wave
                 force[i - a, k] += k3[i] * (flow - v[i, k])
             force[i - a, 2] += buoy[i] * mass[i]
-            for j in range(n_src):
-                s0 = x[i, 0] - sources[j, 0]
-                s1 = x[i, 1] - sources[j, 1]
-                s2 = x[i, 2] - sources[j, 2]
-                s = np.sqrt(s0 * s0 + s1 * s1 + s2 * s2)
-                if s < src_radius[j]:
-                    sc = max(s, max(contact[i], SOURCE_CORE_M))
-                    f = src_k2[j] / (sc * sc)
-                    if s > 1e-12:
-                        force[i - a, 0] += f * s0 / s
-                        force[i - a, 1] += f * s1 / s
-                        force[i - a, 2] += f * s2 / s
+            if n_src:
+                f0, f1, f2 = _source_push(x, i, sources, src_k2, src_radius, contact[i])
+                force[i - a, 0] += f0
+                force[i - a, 1] += f1
+                force[i - a, 2] += f2
         for i in range(a + 1, b):  # the root stays pinned to the body
             for k in range(3):
                 v[i, k] += h * force[i - a, k] / mass[i]
                 x[i, k] += h * v[i, k]
+
+
+@njit(cache=True)
+def _source_push(x, i, sources, src_k2, src_radius, contact):
+    """eq. 2 on point ``i``: the sum over the flow sources within their radius of k2 / s^2
+    along the line from the source, s clamped at the point's contact distance and
+    SOURCE_CORE_M."""
+    f0, f1, f2 = 0.0, 0.0, 0.0
+    for j in range(sources.shape[0]):
+        s0 = x[i, 0] - sources[j, 0]
+        s1 = x[i, 1] - sources[j, 1]
+        s2 = x[i, 2] - sources[j, 2]
+        s = np.sqrt(s0 * s0 + s1 * s1 + s2 * s2)
+        if s < src_radius[j] and s > 1e-12:
+            sc = max(s, max(contact, SOURCE_CORE_M))
+            g = src_k2[j] / (sc * sc) / s
+            f0 += g * s0
+            f1 += g * s1
+            f2 += g * s2
+    return f0, f1, f2
 
 
 @njit(cache=True)
@@ -257,25 +270,14 @@ def xpbd_step(x, v, rest, chain_start, k1, kb, k3, mass, buoy, current, surge_am
     and rest offset (compliance 1/kb): the same springs as ``step`` in the limit of small
     steps, with XPBD's slight numerical damping."""
     n_chains = len(chain_start) - 1
-    n_src = sources.shape[0]
     for c in prange(n_chains):
         a, b = chain_start[c], chain_start[c + 1]
         if b - a < 2:
             continue
         pred = x[a:b].copy()
         for i in range(a + 1, b):
-            f0, f1, f2 = 0.0, 0.0, buoy[i] * mass[i]
-            for j in range(n_src):
-                s0 = x[i, 0] - sources[j, 0]
-                s1 = x[i, 1] - sources[j, 1]
-                s2 = x[i, 2] - sources[j, 2]
-                s = np.sqrt(s0 * s0 + s1 * s1 + s2 * s2)
-                if s < src_radius[j] and s > 1e-12:
-                    sc = max(s, max(contact[i], SOURCE_CORE_M))
-                    g = src_k2[j] / (sc * sc) / s
-                    f0 += g * s0
-                    f1 += g * s1
-                    f2 += g * s2
+            f0, f1, f2 = _source_push(x, i, sources, src_k2, src_radius, contact[i])
+            f2 += buoy[i] * mass[i]
             wave = np.sin(omega * t + surge_phase[i])
             relax = min(h * k3[i] / mass[i], 1.0)
             for k in range(3):
