@@ -5,6 +5,7 @@ display) on this machine."""
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import shutil
@@ -17,23 +18,6 @@ from pathlib import Path
 from registry import case
 
 VIEWS = ("seabed-1", "seabed-2", "clownfish", "floating")
-
-
-def _display(stack) -> dict:
-    if os.environ.get("DISPLAY"):
-        return dict(os.environ)
-    binary = shutil.which("Xvfb")
-    if binary is None:
-        raise RuntimeError("no display and no Xvfb (Debian: apt-get install xvfb)")
-    read, write = os.pipe()
-    server = subprocess.Popen([binary, "-displayfd", str(write), "-screen", "0",
-                               "1920x1080x24", "-nolisten", "tcp"], pass_fds=(write,),
-                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    os.close(write)
-    with os.fdopen(read) as pipe:
-        number = pipe.readline().strip()
-    stack.append(server)
-    return {**os.environ, "DISPLAY": f":{number}"}
 
 
 def _script(folder: Path, hold_s: float) -> str:
@@ -61,14 +45,18 @@ def preview_128k(quick: bool) -> dict:
 
     size = "640x360" if quick else "1280x720"
     tmp = Path(tempfile.mkdtemp(prefix="bench-preview-"))
-    servers: list = []
+    screens = contextlib.ExitStack()
     try:
         work = os.environ.get("REEFCLI_BENCH_WORK")
         if work is None:
             work = tmp / "reef"
             settings = {"size": 256, "terrain_pixel": 1.0, "count": 8000} if quick else {}
             reefcli.build(out=work, views=False, **settings)
-        env = _display(servers)
+        env = dict(os.environ)
+        if not env.get("DISPLAY"):
+            from reefcli.preview.xvfb import virtual_display
+
+            env["DISPLAY"] = screens.enter_context(virtual_display())
         script = tmp / "fps.txt"
         script.write_text(_script(tmp, 2.0 if quick else 5.0))
         t = time.perf_counter()
@@ -81,20 +69,15 @@ def preview_128k(quick: bool) -> dict:
         data = json.loads(proc.stdout)
         out = {"size": size, "first_frame_s": round(data["first_frame_s"], 2),
                "session_s": round(wall, 1)}
-        previous = None
+        previous = {"frame_totals": {"full": [0, 0.0], "moving": [0, 0.0]}}
         for name in VIEWS:
             a = json.loads((tmp / f"{name}-a.json").read_text())
             b = json.loads((tmp / f"{name}-b.json").read_text())
-            if previous is not None:
-                out[f"{name}_still_fps"] = _delta(previous, a, "full")
-            else:
-                out[f"{name}_still_fps"] = _delta({"frame_totals": {"full": [0, 0.0]}}, a,
-                                                  "full")
+            out[f"{name}_still_fps"] = _delta(previous, a, "full")
             out[f"{name}_moving_fps"] = _delta(a, b, "moving")
             out[f"{name}_still_frame_ms"] = a["frame_ms"]
             previous = b
         return out
     finally:
-        for server in servers:
-            server.terminate()
+        screens.close()
         shutil.rmtree(tmp, ignore_errors=True)

@@ -87,31 +87,23 @@ def ramp_exr(tmp_path) -> Path:
 
 @pytest.fixture(scope="session")
 def x_display():
-    """A real X server for window tests: Xvfb on a display number it picks itself
-    (-displayfd), 24-bit, 1920x1080. Skipped where Xvfb is not installed, unless
-    REEFCLI_REQUIRE_XVFB is set (CI sets it, after installing Xvfb)."""
+    """A real X server for window tests (reefcli.preview.xvfb): 24-bit, 1920x1080. Skipped
+    where Xvfb is not installed, unless REEFCLI_REQUIRE_XVFB is set (CI sets it, after
+    installing Xvfb)."""
     import os
-    import shutil
-    import subprocess
 
-    binary = shutil.which("Xvfb")
-    if binary is None:
+    from reefcli.errors import ReefError
+    from reefcli.preview.xvfb import NoXvfb, virtual_display
+
+    try:
+        with virtual_display() as display:
+            yield display
+    except NoXvfb as exc:
         if os.environ.get("REEFCLI_REQUIRE_XVFB"):
-            pytest.fail("Xvfb is not installed (REEFCLI_REQUIRE_XVFB is set)")
-        pytest.skip("Xvfb is not installed (Debian: apt-get install xvfb)")
-    read, write = os.pipe()
-    server = subprocess.Popen([binary, "-displayfd", str(write), "-screen", "0",
-                               "1920x1080x24", "-nolisten", "tcp"], pass_fds=(write,),
-                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    os.close(write)
-    with os.fdopen(read) as pipe:
-        number = pipe.readline().strip()
-    if not number:
-        server.kill()
-        pytest.fail("Xvfb did not start")
-    yield f":{number}"
-    server.terminate()
-    server.wait(timeout=10)
+            pytest.fail(f"{exc} (REEFCLI_REQUIRE_XVFB is set)")
+        pytest.skip(str(exc))
+    except ReefError as exc:
+        pytest.fail(str(exc))
 
 
 # -- small workspaces, built once per session; copy one before changing it ------------------
