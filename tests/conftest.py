@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 from pathlib import Path
 
 import numpy as np
@@ -104,6 +105,20 @@ def x_display():
         pytest.skip(str(exc))
     except ReefError as exc:
         pytest.fail(str(exc))
+
+
+@contextlib.contextmanager
+def numba_threads(count: int):
+    """numba's parallel kernels on ``count`` threads inside the block (the determinism tests
+    compare one thread against all)."""
+    import numba
+
+    before = numba.get_num_threads()
+    numba.set_num_threads(count)
+    try:
+        yield
+    finally:
+        numba.set_num_threads(before)
 
 
 # -- small workspaces, built once per session; copy one before changing it ------------------

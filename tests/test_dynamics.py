@@ -9,6 +9,7 @@ import pytest
 from reefcli.dynamics import kernels
 from reefcli.dynamics.solver import ChainSet, Solver, max_step
 from reefcli.errors import ReefError
+from tests.conftest import numba_threads
 
 
 def tentacle(x0: float, y0: float = 0.0, points: int = 6, spacing: float = 0.02,
@@ -64,16 +65,23 @@ def test_a_fish_deflects_only_the_tentacles_it_passes_and_they_recover(method):
     assert np.abs(solver.x - chains.rest).max() < 1e-5
 
 
+def energy_peak(solver: Solver, gen, steps: int, rounds: int = 100) -> tuple[float, float]:
+    """Every free point moved off its rest place by ~4 mm, then ``rounds`` runs of ``steps``
+    steps: (the energy at the start, the largest seen after a run)."""
+    free = ~solver.chains.pinned
+    solver.x[free] += gen.normal(0, 0.004, (int(free.sum()), 3))
+    start = peak = solver.energy()
+    for _ in range(rounds):
+        solver.advance(steps)
+        peak = max(peak, solver.energy())
+    return start, peak
+
+
 def test_energy_stays_bounded_at_the_largest_step():
     gen = np.random.default_rng(4)
     chains = ChainSet.from_chains([tentacle(0.05 * i, points=8) for i in range(6)], k3=0.0)
     solver = Solver(chains, h=max_step(chains), collisions=False)
-    solver.x[~chains.pinned] += gen.normal(0, 0.004, (int((~chains.pinned).sum()), 3))
-    start = solver.energy()
-    peak = start
-    for _ in range(100):
-        solver.advance(1000)
-        peak = max(peak, solver.energy())
+    start, peak = energy_peak(solver, gen, 1000)
     assert solver.steps == 100_000
     # Undamped semi-implicit Euler conserves a shadow energy: it oscillates, never grows.
     assert peak < 1.5 * start
@@ -86,12 +94,7 @@ def test_position_based_steps_are_stable_a_frame_long_and_agree_with_euler():
     chains = ChainSet.from_chains([tentacle(0.05 * i, points=8) for i in range(6)])
     xpbd = Solver(chains, method="xpbd", collisions=False)  # 1/60 s: ~7x Euler's limit
     assert xpbd.h > 6 * max_step(chains)
-    xpbd.x[~chains.pinned] += gen.normal(0, 0.004, (int((~chains.pinned).sum()), 3))
-    start = xpbd.energy()
-    peak = start
-    for _ in range(100):
-        xpbd.advance(100)
-        peak = max(peak, xpbd.energy())
+    start, peak = energy_peak(xpbd, gen, 100)
     assert peak <= start * (1 + 1e-9) and xpbd.energy() < 1e-6 * start  # it settles
     bends = []
     for method in METHODS:
@@ -175,15 +178,11 @@ def test_the_motion_is_deterministic_and_independent_of_the_frames_drawn(method)
                                   surge_phase=gen.uniform(0, 6, 20))
 
     def run(threads: int, frames: list[float]) -> np.ndarray:
-        before = numba.get_num_threads()
-        numba.set_num_threads(threads)
-        try:
+        with numba_threads(threads):
             solver = Solver(chains, period_s=4.0, checkpoint_every=200, method=method)
             for t in frames:
                 solver.run_to(t)
             return solver.x.copy()
-        finally:
-            numba.set_num_threads(before)
 
     one = run(1, [3.0])
     assert one.tobytes() == run(numba.config.NUMBA_NUM_THREADS, [3.0]).tobytes()

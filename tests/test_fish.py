@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from reefcli.dynamics.fish import DT, FishParams, School
+from tests.conftest import numba_threads
 
 DEPTH = np.tile(np.linspace(3.0, 8.0, 40)[:, None], (1, 40))  # 20 m square at 0.5 m, a slope
 CORALS = np.array([[10.0, 10.0, 1.2, -4.5], [6.0, 13.0, 0.8, -4.8], [14.0, 7.0, 1.0, -3.8]])
@@ -70,15 +71,11 @@ def test_the_fish_are_deterministic_whatever_the_frames_and_threads():
     import numba
 
     def run(threads, frames):
-        before = numba.get_num_threads()
-        numba.set_num_threads(threads)
-        try:
+        with numba_threads(threads):
             s = school()
             for t in frames:
                 s.run_to(t)
             return s.pos.copy()
-        finally:
-            numba.set_num_threads(before)
 
     one = run(1, [6.0])
     assert one.tobytes() == run(numba.config.NUMBA_NUM_THREADS, [6.0]).tobytes()
