@@ -79,6 +79,25 @@ def write_depth(path: Path, depth: np.ndarray, pixel_size: float | None = 1.0,
     return path
 
 
+def slope_inputs(root: Path, species: tuple[str, ...], rows: list[str],
+                 depth_m: tuple[float, float], cells: int = 48, pixel: float = 0.5) -> Path:
+    """A small reef's inputs under ``root``: ``depth.exr`` sloping from ``depth_m[0]`` to
+    ``depth_m[1]`` metres along +y (``cells`` square at ``pixel`` m), ``species/`` with
+    copies of the bundled files of ``species``, and ``initial.csv`` of ``rows`` (its header
+    first). Returns ``root``."""
+    import shutil
+
+    from reefcli.data import data_dir
+
+    depth = np.repeat(np.linspace(*depth_m, cells, dtype=np.float32)[:, None], cells, axis=1)
+    write_depth(root / "depth.exr", depth, pixel)
+    (root / "species").mkdir()
+    for sid in species:
+        shutil.copy(data_dir("species") / f"{sid}.yaml", root / "species")
+    (root / "initial.csv").write_text("\n".join(rows) + "\n")
+    return root
+
+
 @pytest.fixture
 def ramp_exr(tmp_path) -> Path:
     """A 64x64 slope from 0.5 m (south) to 30 m (north) at 1 m pixels."""

@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from tests.conftest import run_cli, write_depth
+from tests.conftest import run_cli, slope_inputs
 
 SPECIES = ("porites_lobata", "montipora_capitata", "xenia_umbellata", "diadema_setosum")
 
@@ -35,18 +35,12 @@ def edit(path: Path, old: str, new: str) -> None:
 def inputs(tmp_path_factory) -> Path:
     from reefcli.data import data_dir
 
-    root = tmp_path_factory.mktemp("inputs")
-    depth = np.repeat(np.linspace(3.0, 9.0, 48, dtype=np.float32)[:, None], 48, axis=1)
-    write_depth(root / "depth.exr", depth, 0.5)
-    (root / "species").mkdir()
-    for sid in SPECIES:
-        shutil.copy(data_dir("species") / f"{sid}.yaml", root / "species")
-    shutil.copytree(data_dir("grammars"), root / "grammars")
     gen = np.random.default_rng(5)
     rows = ["x,y,species,age"] + [
         f"{gen.uniform(2, 22):.3f},{gen.uniform(2, 22):.3f},{SPECIES[i % 4]},5"
         for i in range(40)]
-    (root / "initial.csv").write_text("\n".join(rows) + "\n")
+    root = slope_inputs(tmp_path_factory.mktemp("inputs"), SPECIES, rows, (3.0, 9.0))
+    shutil.copytree(data_dir("grammars"), root / "grammars")
     return root
 
 

@@ -3,38 +3,29 @@
 
 from __future__ import annotations
 
-import shutil
-
 import numpy as np
 import pytest
 
 from reefcli.errors import ReefError
-from tests.conftest import write_depth
+from tests.conftest import slope_inputs
 
 SPECIES = ("heteractis_magnifica", "xenia_umbellata", "porites_lobata", "amphiprion_ocellaris")
 
 
 @pytest.fixture(scope="module")
 def baked(tmp_path_factory):
-    from reefcli.data import data_dir
     from reefcli.formats.baked import load_baked
     from reefcli.pipeline import Reef, run_until
     from reefcli.report import Reporter
 
-    root = tmp_path_factory.mktemp("soft")
-    # A slope from 2 m to 14 m along +y: shallow and deep individuals of each species.
-    depth = np.repeat(np.linspace(2.0, 14.0, 40, dtype=np.float32)[:, None], 40, axis=1)
-    write_depth(root / "depth.exr", depth, 0.5)
-    (root / "species").mkdir()
-    for sid in SPECIES:
-        shutil.copy(data_dir("species") / f"{sid}.yaml", root / "species")
     rows = ["x,y,species,radius,age"]
     for k, sid in enumerate(SPECIES[:3]):
         for y in (3.0, 17.0):
             rows.append(f"{4.0 + 6 * k},{y},{sid},{(0.3, 0.15, 0.5)[k]},5")
     # Two clown fish at the anemones (x = 4 m), one 20 cm off each.
     rows += ["4.2,3.0,amphiprion_ocellaris,0.04,2", "4.0,17.2,amphiprion_ocellaris,0.04,2"]
-    (root / "initial.csv").write_text("\n".join(rows) + "\n")
+    # A slope from 2 m to 14 m along +y: shallow and deep individuals of each species.
+    root = slope_inputs(tmp_path_factory.mktemp("soft"), SPECIES, rows, (2.0, 14.0), cells=40)
     ws = root / "reef"
     run_until(Reef(work=ws, depth=root / "depth.exr", species=root / "species", steps=0,
                    initial=root / "initial.csv", variants=2, jobs=1), "bake",

@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from tests.conftest import run_cli, write_depth
+from tests.conftest import run_cli, slope_inputs
 
 SPECIES = ("porites_lobata", "montipora_capitata", "xenia_umbellata", "diadema_setosum")
 ORDER = sorted(SPECIES)  # the renderer's (and the filter's) order
@@ -35,19 +35,11 @@ def still(t: float = 0.0) -> str:
 
 @pytest.fixture(scope="module")
 def reef(tmp_path_factory) -> Path:
-    from reefcli.data import data_dir
-
-    root = tmp_path_factory.mktemp("preview")
-    depth = np.repeat(np.linspace(3.0, 7.0, 48, dtype=np.float32)[:, None], 48, axis=1)
-    write_depth(root / "depth.exr", depth, 0.5)
-    (root / "species").mkdir()
-    for sid in SPECIES:
-        shutil.copy(data_dir("species") / f"{sid}.yaml", root / "species")
     gen = np.random.default_rng(11)
     rows = ["x,y,species,radius,age"] + [
         f"{gen.uniform(2, 22):.3f},{gen.uniform(4, 22):.3f},{SPECIES[i % 4]},"
         f"{RADIUS[SPECIES[i % 4]] * gen.uniform(0.6, 1.0):.3f},6" for i in range(120)]
-    (root / "initial.csv").write_text("\n".join(rows) + "\n")
+    root = slope_inputs(tmp_path_factory.mktemp("preview"), SPECIES, rows, (3.0, 7.0))
     work = root / "reef"
     run_cli("build", root / "depth.exr", "--species", root / "species", "--initial",
             root / "initial.csv", "--steps", "0", "--out", work, "--no-views", "--until",

@@ -17,6 +17,7 @@ import pytest
 
 from reefcli.render.camera import Camera
 from reefcli.render.look import Look
+from tests.conftest import slope_inputs
 
 SPECIES = ("acanthaster_planci", "diadema_setosum", "heteractis_magnifica", "xenia_umbellata")
 SIZE = (160, 120)
@@ -25,18 +26,9 @@ SIZE = (160, 120)
 # -- a small baked reef: four bundled species on a gentle slope ----------------------------------
 @pytest.fixture(scope="module")
 def reef_work(tmp_path_factory) -> Path:
-    from reefcli.data import data_dir
-    from reefcli.io.exr import write_exr
     from reefcli.pipeline import Reef, run_until
     from reefcli.report import Reporter
 
-    root = tmp_path_factory.mktemp("reef")
-    depth = np.repeat(np.linspace(4.0, 9.0, 48, dtype=np.float32)[:, None], 48, axis=1)
-    write_exr(root / "depth.exr", {"depth": depth}, {"reef:pixelSize": 0.5})
-    species = root / "species"
-    species.mkdir()
-    for sid in SPECIES:
-        shutil.copy(data_dir("species") / f"{sid}.yaml", species)
     gen = np.random.default_rng(1)
     rows = ["x,y,species,radius,age"]
     radius = {"acanthaster_planci": 0.15, "diadema_setosum": 0.08,
@@ -45,9 +37,9 @@ def reef_work(tmp_path_factory) -> Path:
         sid = SPECIES[i % 4]
         x, y = 12 + gen.uniform(-3, 3), 12 + gen.uniform(-3, 3)
         rows.append(f"{x:.3f},{y:.3f},{sid},{radius[sid] * gen.uniform(0.8, 1.2):.3f},20")
-    (root / "initial.csv").write_text("\n".join(rows) + "\n")
-    run_until(Reef(work=root / "reef", depth=root / "depth.exr", species=species, steps=0,
-                   initial=root / "initial.csv", seed=3, variants=3, jobs=1), "bake",
+    root = slope_inputs(tmp_path_factory.mktemp("reef"), SPECIES, rows, (4.0, 9.0))
+    run_until(Reef(work=root / "reef", depth=root / "depth.exr", species=root / "species",
+                   steps=0, initial=root / "initial.csv", seed=3, variants=3, jobs=1), "bake",
               Reporter(quiet=True))
     return root / "reef"
 
