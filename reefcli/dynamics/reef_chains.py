@@ -44,7 +44,7 @@ def reef_chains(baked, region: tuple[float, float, float, float] | None = None,
     env = read_environment(ws.path("environment.exr"))
     u_map = np.nan_to_num(env.get("orbital_velocity", np.zeros_like(baked.depth)))
     pop = baked.pop
-    chains, cluster, owner, params, amps, phases = [], [], [], [], [], []
+    chains, owner, params, amps, phases = [], [], [], [], []
     for sp in baked.species:
         arrays = baked.decoded.get(sp.id)
         if arrays is None or not len(arrays.get("chain_variant", ())):
@@ -82,8 +82,7 @@ def reef_chains(baked, region: tuple[float, float, float, float] | None = None,
             phase = -k_wave * (pop.x[i] * math.cos(h) + pop.y[i] * math.sin(h))
             for c in mine:
                 chains.append(pts[off[c]:off[c + 1]] * scale @ turn.T + base)
-                cluster.append(i)
-                owner.append(i)
+                owner.append(i)  # the individual is the chain's collision cluster
                 params.append((dyn, scale))
                 amps.append(amp)
                 phases.append(phase)
@@ -92,11 +91,12 @@ def reef_chains(baked, region: tuple[float, float, float, float] | None = None,
     dyn_rows = [(d.stiffness, d.bending, d.friction, d.point_mass_kg, d.buoyancy,
                  d.contact_m * s) for d, s in params]
     k1, kb, k3, mass, buoy, contact = (np.array(col) for col in zip(*dyn_rows, strict=True))
-    out = ChainSet.from_chains(chains, np.array(cluster), k1=k1, kb=kb, k3=k3, mass=mass,
+    owner = np.array(owner, np.int64)
+    out = ChainSet.from_chains(chains, owner, k1=k1, kb=kb, k3=k3, mass=mass,
                                buoyancy=buoy, contact=contact, surge_amp=np.array(amps),
                                surge_phase=np.array(phases))
     fit_contact(out)  # no contacts in the rest pose
-    return out, np.array(owner, np.int64)
+    return out, owner
 
 
 def _cell(baked, x: float, y: float, shape) -> tuple[int, int]:

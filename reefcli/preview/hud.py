@@ -27,7 +27,7 @@ def hud_numbers(session) -> dict:
         "window_size": list(session.window.size),
         "time_s": round(session.clock, 4),
         "paused": session.toggles.paused,
-        "toggles": {k: v for k, v in vars(session.toggles).items()},
+        "toggles": dict(vars(session.toggles)),
         "species_filter": session.filter.describe(),
         "pick": session.last_pick,
         "errors": dict(session.errors),

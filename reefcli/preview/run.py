@@ -78,8 +78,7 @@ def run(args: PreviewArgs, report: Reporter) -> Result:
         data = {"frames": 0, "first_frame_s": None, "interrupted": True}
     finally:
         window.close()
-    history = session.rate.history if session is not None else []
-    data["mean_fps"] = len(history) / sum(history) if history else 0.0
+    data["mean_fps"] = session.rate.mean_fps if session is not None else 0.0
     return Result(data, summary)
 
 

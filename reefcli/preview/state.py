@@ -89,19 +89,24 @@ class FrameRate:
     frame_ms: float = 0.0
     frames: int = 0
     _last: float | None = None
-    history: list[float] = field(default_factory=list)
     totals: dict = field(default_factory=lambda: {"full": [0, 0.0], "moving": [0, 0.0]})
 
     def tick(self, now: float, frame_ms: float, detail: str = "full") -> None:
         if self._last is not None:
             dt = max(now - self._last, 1e-6)
             self.fps = 1.0 / dt if self.frames < 2 else 0.8 * self.fps + 0.2 / dt
-            self.history.append(dt)
             self.totals[detail][0] += 1
             self.totals[detail][1] += dt
         self._last = now
         self.frame_ms = frame_ms
         self.frames += 1
+
+    @property
+    def mean_fps(self) -> float:
+        """Frames per second over the whole session."""
+        frames = sum(n for n, _s in self.totals.values())
+        seconds = sum(s for _n, s in self.totals.values())
+        return frames / seconds if seconds > 0 else 0.0
 
 
 def look_for(toggles: Toggles, moving: bool) -> Look:
