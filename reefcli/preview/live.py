@@ -84,11 +84,10 @@ def edited_species(changed: dict[str, set[Path]], species_dir: Path | None) -> l
 
 def check_edit(work: Path, species_dir: Path | None, grammars_dir: Path | None) -> bool:
     """Validate the edited inputs the way the build will read them (an error names the file,
-    line and field) and say whether the build would simulate again."""
+    line and field) and say whether the build would simulate again. The species files are
+    read, and checked, by the simulation's key itself."""
     from reefcli.builder.recorded import recorded_args, simulation_stale
-    from reefcli.species.load import load_species_dir
 
-    load_species_dir(species_dir)
     if grammars_dir is not None:
         from reefcli.decode.shape import load_grammars
 
