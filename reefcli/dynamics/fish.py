@@ -55,15 +55,41 @@ def _bed(depth, pixel, x, y):
     return -depth[r, c]
 
 
+@njit(cache=True)
+def fish_cells(pos, cell, ny):
+    """The fish sorted by the xy cell of ``cell`` metres they are in: (sorted cell keys,
+    fish in that order; each cell's fish in index order), for the neighbour search. A
+    sort, not a table of every cell: the reef has millions of fish-sized cells."""
+    n = pos.shape[0]
+    key = np.empty(n, np.int64)
+    for i in range(n):
+        key[i] = int(np.floor(pos[i, 0] / cell)) * ny + int(np.floor(pos[i, 1] / cell))
+    order = np.argsort(key, kind="mergesort")
+    return key[order], order
+
+
+@njit(cache=True)
+def _first_at_least(keys, k):
+    lo, hi = 0, keys.shape[0]
+    while lo < hi:
+        mid = (lo + hi) // 2
+        if keys[mid] < k:
+            lo = mid + 1
+        else:
+            hi = mid
+    return lo
+
+
 @njit(parallel=True, cache=True)
 def fish_step(pos, vel, heading, out_pos, out_vel, out_heading, seed, step, dt, depth, pixel,
               coral, cell_start, cell_items, grid_cell, grid_shape, group, host, home,
               speed_lo, speed_hi, accel, wander, clearance, separation, perception, school,
-              home_radius):
+              home_radius, fish_keys, fish_order, fish_cell, fish_ny):
     """One step of every fish from (pos, vel, heading) into out_*. ``coral`` (K, 4): x, y,
     radius, top z, bucketed in a grid of ``grid_cell`` metres (CSR ``cell_start`` /
     ``cell_items``); ``host[i]``: the coral index of fish i's host (-1: none), ``home`` its
-    centre."""
+    centre. The fish themselves are bucketed in cells of ``fish_cell`` metres (fish_cells;
+    at least their separation and perception), so each sees only the 3 x 3 cells round it."""
     n = pos.shape[0]
     for i in prange(n):
         h = heading[i] + wander[i] * np.sqrt(dt) * _noise(seed, i, step, 0)
@@ -74,17 +100,25 @@ def fish_step(pos, vel, heading, out_pos, out_vel, out_heading, seed, step, dt, 
         centre = np.zeros(3)
         align = np.zeros(3)
         seen = 0
-        for j in range(n):
-            if j == i:
-                continue
-            d = pos[i] - pos[j]
-            dist = np.sqrt(d[0] ** 2 + d[1] ** 2 + d[2] ** 2)
-            if dist < separation[i] and dist > 1e-9:
-                steer += d / dist * (separation[i] - dist) / separation[i] * speed_hi[i] * 4
-            if school[i] and group[j] == group[i] and dist < perception[i]:
-                centre += pos[j]
-                align += vel[j]
-                seen += 1
+        fx = int(np.floor(pos[i, 0] / fish_cell))
+        fy = int(np.floor(pos[i, 1] / fish_cell))
+        for q in range(9):
+            k = (fx + q // 3 - 1) * fish_ny + fy + q % 3 - 1
+            m = _first_at_least(fish_keys, k)
+            while m < n and fish_keys[m] == k:
+                j = fish_order[m]
+                m += 1
+                if j == i:
+                    continue
+                d = pos[i] - pos[j]
+                dist = np.sqrt(d[0] ** 2 + d[1] ** 2 + d[2] ** 2)
+                if dist < separation[i] and dist > 1e-9:
+                    steer += d / dist * (separation[i] - dist) / separation[i] \
+                        * speed_hi[i] * 4
+                if school[i] and group[j] == group[i] and dist < perception[i]:
+                    centre += pos[j]
+                    align += vel[j]
+                    seen += 1
         if seen:
             steer += (align / seen - vel[i]) * 1.0 + (centre / seen - pos[i]) * 1.5
         # Home: a hosted fish is pulled back once beyond its home radius.
@@ -185,6 +219,11 @@ class School:
         self.speed_lo = np.array([p.speed[0] for p in params], np.float64)
         self.speed_hi = np.array([p.speed[1] for p in params], np.float64)
         self.school = np.array([p.school for p in params], np.bool_)
+        # Neighbour cells at least as wide as any fish looks (separation, perception).
+        reach = np.r_[cols["separation"], cols["perception"][self.school], 0.05]
+        self.fish_cell = float(reach.max())
+        # Cells keyed cx * fish_ny + cy, with room for a fish beyond the reef's far edge.
+        self.fish_ny = int(np.ceil(extent[1] / self.fish_cell)) + 4
         self.checkpoint_every = int(checkpoint_every)
         self.checkpoints: dict[int, tuple] = {}
         self.reset()
@@ -218,11 +257,13 @@ class School:
     def step(self) -> None:
         p = self.params
         out = (np.empty_like(self.pos), np.empty_like(self.vel), np.empty_like(self.heading))
+        keys, order = fish_cells(self.pos, self.fish_cell, self.fish_ny)
         fish_step(self.pos, self.vel, self.heading, *out, self.seed, self.steps, DT,
                   self.depth, self.pixel, self.coral, self.cell_start, self.cell_items,
                   self.grid_cell, self.grid_shape, self.group, self.host, self.home,
                   self.speed_lo, self.speed_hi, p["accel"], p["wander"], p["clearance"],
-                  p["separation"], p["perception"], self.school, p["home_radius"])
+                  p["separation"], p["perception"], self.school, p["home_radius"],
+                  keys, order, self.fish_cell, self.fish_ny)
         self.pos, self.vel, self.heading = out
         self.steps += 1
         if self.checkpoint_every and self.steps % self.checkpoint_every == 0:
