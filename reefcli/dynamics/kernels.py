@@ -49,6 +49,7 @@ def step(x, v, rest, chain_start, k1, kb, k3, mass, buoy, length, current, surge
         if b - a < 2:
             continue
         force = np.zeros((b - a, 3))
+        near = n_src > 0 and _sources_near(x, a, b, length, sources, src_radius)
         for i in range(a + 1, b):
             p = i - 1
             d0 = x[i, 0] - x[p, 0]
@@ -71,7 +72,7 @@ def step(x, v, rest, chain_start, k1, kb, k3, mass, buoy, length, current, surge
                 flow = current[k] + surge_amp[i, k] * wave
                 force[i - a, k] += k3[i] * (flow - v[i, k])
             force[i - a, 2] += buoy[i] * mass[i]
-            if n_src:
+            if near:
                 f0, f1, f2 = _source_push(x, i, sources, src_k2, src_radius, contact[i])
                 force[i - a, 0] += f0
                 force[i - a, 1] += f1
@@ -80,6 +81,24 @@ def step(x, v, rest, chain_start, k1, kb, k3, mass, buoy, length, current, surge
             for k in range(3):
                 v[i, k] += h * force[i - a, k] / mass[i]
                 x[i, k] += h * v[i, k]
+
+
+@njit(cache=True)
+def _sources_near(x, a, b, length, sources, src_radius):
+    """Whether any flow source is within its radius of chain a:b anywhere it can reach
+    (its root plus its rest length, which the links keep): most chains have none, and skip
+    eq. 2's sum."""
+    reach = 0.0
+    for i in range(a + 1, b):
+        reach += length[i]
+    for j in range(sources.shape[0]):
+        s0 = x[a, 0] - sources[j, 0]
+        s1 = x[a, 1] - sources[j, 1]
+        s2 = x[a, 2] - sources[j, 2]
+        r = src_radius[j] + 1.2 * reach
+        if s0 * s0 + s1 * s1 + s2 * s2 < r * r:
+            return True
+    return False
 
 
 @njit(cache=True)
@@ -275,8 +294,11 @@ def xpbd_step(x, v, rest, chain_start, k1, kb, k3, mass, buoy, current, surge_am
         if b - a < 2:
             continue
         pred = x[a:b].copy()
+        near = sources.shape[0] > 0 and _sources_near(x, a, b, length, sources, src_radius)
         for i in range(a + 1, b):
-            f0, f1, f2 = _source_push(x, i, sources, src_k2, src_radius, contact[i])
+            f0, f1, f2 = 0.0, 0.0, 0.0
+            if near:
+                f0, f1, f2 = _source_push(x, i, sources, src_k2, src_radius, contact[i])
             f2 += buoy[i] * mass[i]
             wave = np.sin(omega * t + surge_phase[i])
             relax = min(h * k3[i] / mass[i], 1.0)

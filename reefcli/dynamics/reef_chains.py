@@ -4,8 +4,10 @@ the world like its base mesh (scaled, turned by its yaw about +z, on the seabed)
 physical parameters of its species and the ambient surge where it stands.
 
     baked = load_baked(work)
-    chains, owner = reef_chains(baked, region=(x0, y0, x1, y1))
-    # owner[c]: the population index of chain c's individual
+    soft = reef_chains(baked, region=(x0, y0, x1, y1))
+    soft.chains     # the ChainSet
+    soft.owner[c]   # the population index of chain c's individual
+    soft.anchor[c]  # a soft tip's chain: its tip anchor among its variant's (-1: a branch)
 
 The surge at an individual: the simulate stage's near-bed orbital velocity there
 (environment.exr), along the site's wave direction, scaled by 1 - shelter, in phase with the
@@ -15,6 +17,7 @@ wave travelling across the reef (k from linear wave theory at that depth).
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -30,10 +33,34 @@ def travel_deg(direction_from_deg: float) -> float:
     return math.degrees(math.atan2(-math.cos(d), -math.sin(d)))
 
 
+@dataclass
+class ReefChains:
+    chains: ChainSet
+    owner: np.ndarray  # (c,) population index of each chain's individual
+    anchor: np.ndarray  # (c,) tip chains: the tip anchor's index in the variant; -1: a branch
+    height: np.ndarray  # (c,) the chain's tip above its individual's base (m, posed)
+    period_s: float  # the site's wave period
+
+    def __iter__(self):  # chains, owner = reef_chains(...)
+        return iter((self.chains, self.owner))
+
+
+def tip_anchors(arrays: dict, variant: int, chains: list[int]) -> list[int]:
+    """For each chain of ``variant``, the index of the tip anchor it starts at among the
+    variant's anchors (a tentacle's chain runs along its tip from the anchor), or -1."""
+    toff = np.asarray(arrays["tip_offsets"], np.int64)
+    tips = np.asarray(arrays["tip_position"], np.float32)[toff[variant]:toff[variant + 1]]
+    at = {p.tobytes(): k for k, p in enumerate(tips)}
+    kind = np.asarray(arrays["chain_kind"])
+    pts = np.asarray(arrays["chain_points"], np.float32)
+    off = np.asarray(arrays["chain_offsets"], np.int64)
+    return [at.get(pts[off[c]].tobytes(), -1) if kind[c] == 1 else -1 for c in chains]
+
+
 def reef_chains(baked, region: tuple[float, float, float, float] | None = None,
-                individuals: np.ndarray | None = None):
-    """(ChainSet, owner per chain). ``region`` (x0, y0, x1, y1 metres) or ``individuals``
-    (population indices) limit which individuals move; default all soft ones."""
+                individuals: np.ndarray | None = None) -> ReefChains:
+    """The soft chains; ``region`` (x0, y0, x1, y1 metres) or ``individuals`` (population
+    indices) limit which individuals move; default all soft ones."""
     from reefcli.ecology.waves import wavenumber
     from reefcli.formats.environment import read_environment
     from reefcli.site import resolve_site
@@ -44,7 +71,7 @@ def reef_chains(baked, region: tuple[float, float, float, float] | None = None,
     env = read_environment(ws.path("environment.exr"))
     u_map = np.nan_to_num(env.get("orbital_velocity", np.zeros_like(baked.depth)))
     pop = baked.pop
-    chains, owner, params, amps, phases = [], [], [], [], []
+    chains, owner, params, amps, phases, anchor, height = [], [], [], [], [], [], []
     for sp in baked.species:
         arrays = baked.decoded.get(sp.id)
         if arrays is None or not len(arrays.get("chain_variant", ())):
@@ -65,6 +92,7 @@ def reef_chains(baked, region: tuple[float, float, float, float] | None = None,
         by_variant: dict[int, list[int]] = {}
         for c, v in enumerate(np.asarray(arrays["chain_variant"]).tolist()):
             by_variant.setdefault(int(v), []).append(c)
+        anchors = {v: tip_anchors(arrays, v, cs) for v, cs in by_variant.items()}
         for k in np.flatnonzero(keep).tolist():
             i = int(members[k])
             variant, scale = int(arrays["variant"][k]), float(arrays["scale"][k])
@@ -80,14 +108,17 @@ def reef_chains(baked, region: tuple[float, float, float, float] | None = None,
             k_wave = float(wavenumber(depth, period))
             h = math.radians(heading)
             phase = -k_wave * (pop.x[i] * math.cos(h) + pop.y[i] * math.sin(h))
-            for c in mine:
+            for c, a in zip(mine, anchors[variant], strict=True):
                 chains.append(pts[off[c]:off[c + 1]] * scale @ turn.T + base)
+                anchor.append(a)
+                height.append(float(pts[off[c + 1] - 1, 2]) * scale)
                 owner.append(i)  # the individual is the chain's collision cluster
                 params.append((dyn, scale))
                 amps.append(amp)
                 phases.append(phase)
     if not chains:
-        return ChainSet.from_chains([]), np.zeros(0, np.int64)
+        return ReefChains(ChainSet.from_chains([]), np.zeros(0, np.int64),
+                          np.zeros(0, np.int64), np.zeros(0), period)
     dyn_rows = [(d.stiffness, d.bending, d.friction, d.point_mass_kg, d.buoyancy,
                  d.contact_m * s) for d, s in params]
     k1, kb, k3, mass, buoy, contact = (np.array(col) for col in zip(*dyn_rows, strict=True))
@@ -96,7 +127,7 @@ def reef_chains(baked, region: tuple[float, float, float, float] | None = None,
                                buoyancy=buoy, contact=contact, surge_amp=np.array(amps),
                                surge_phase=np.array(phases))
     fit_contact(out)  # no contacts in the rest pose
-    return out, owner
+    return ReefChains(out, owner, np.array(anchor, np.int64), np.array(height), period)
 
 
 def _cell(baked, x: float, y: float, shape) -> tuple[int, int]:

@@ -166,6 +166,11 @@ class Solver:
         self.collisions = collisions
         self.checkpoint_every = int(checkpoint_every)
         self.checkpoints: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+        # Flow sources farther from every chain than their radius are dropped before the
+        # step: a reef's fish swim everywhere, a region's chains are in one place.
+        reach = np.bincount(chains.chain_of, chains.length).max(initial=0.0) * 1.2
+        self._box = ((chains.rest.min(0) - reach, chains.rest.max(0) + reach)
+                     if len(chains) else (np.zeros(3), np.zeros(3)))
         self.reset()
 
     def reset(self) -> None:
@@ -200,6 +205,10 @@ class Solver:
             src = np.ascontiguousarray(src, np.float64).reshape(-1, 3)
             k2 = np.ascontiguousarray(k2, np.float64)
             radius = np.ascontiguousarray(radius, np.float64)
+            if len(src):
+                lo, hi = self._box
+                near = np.all((src > lo - radius[:, None]) & (src < hi + radius[:, None]), 1)
+                src, k2, radius = src[near], k2[near], radius[near]
             if self.method == "euler":
                 kernels.step(self.x, self.v, c.rest, c.chain_start, c.k1, c.kb, c.k3, c.mass,
                              c.buoyancy, c.length, self.current, c.surge_amp, c.surge_phase,
