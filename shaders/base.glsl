@@ -19,6 +19,20 @@ in vec2 in_uv;
 in vec2 in_dom_uv;
 in vec4 in_inst;   // per instance: world position xyz, uniform scale w
 in float in_yaw;   // per instance: rotation about +z (radians)
+in vec4 in_sway;   // per instance: the dynamics' sway (reefcli/render/motion_gpu.py): the
+                   // base bends by xyz * (h / w)^2 at height h over it; w = 0: still
+
+// Fish swim (u_swim.w = 1): a body wave along the body's +x axis (mesh units), lateral
+// (local y), growing toward the tail: u_swim.x amplitude per unit of body length,
+// u_swim.y the body's length, u_swim.z tail beats per second.
+uniform vec4 u_swim;
+
+vec3 swim(vec3 p, float phase) {
+    float along = clamp((u_swim.y * 0.5 - p.x) / max(u_swim.y, 1e-6), 0.0, 1.0);
+    float wave = sin(6.2831853 * (p.x / max(u_swim.y, 1e-6)
+                                  - u_swim.z * u_cam_pos.w) + phase);
+    return p + vec3(0.0, u_swim.x * u_swim.y * (0.2 + along * along) * wave, 0.0);
+}
 
 #ifdef BASE_PLAIN
 // Batches too far for any edge to get more than one segment are drawn as plain triangles:
@@ -47,7 +61,13 @@ flat out int v_id;
 void main() {
     float c = cos(in_yaw), s = sin(in_yaw);
     mat3 r = mat3(c, s, 0.0, -s, c, 0.0, 0.0, 0.0, 1.0);
-    vec3 pos = in_inst.xyz + r * (in_pos * in_inst.w);
+    vec3 local = in_pos;
+    if (u_swim.w > 0.0) local = swim(local, 6.2831853 * fract(in_inst.x * 1.37 + in_inst.y * 2.71));
+    vec3 pos = in_inst.xyz + r * (local * in_inst.w);
+    if (in_sway.w > 0.0) {
+        float hs = clamp((pos.z - in_inst.z) / in_sway.w, 0.0, 1.0);
+        pos += in_sway.xyz * (hs * hs);
+    }
     vec3 nrm = r * in_normal;
     vec4 tan = vec4(r * in_tangent.xyz, in_tangent.w);
 #ifdef BASE_PLAIN

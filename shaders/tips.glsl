@@ -18,6 +18,36 @@ layout(location = 3) in uint in_instance;
 uniform float u_sway_hz;     // sway cycles per second
 uniform vec2 u_current;      // unit direction of the water's swing, world xy
 
+// The dynamics (reefcli/render/motion_gpu.py), when u_motion = 1: per instance a slot in the
+// moving tips' table (0xffffffff: not moving); an entry is (first control point, points,
+// sway slot or -1, 0). A tip along a chain follows the chain's displacement from its rest
+// pose, a Catmull-Rom curve through the control points' displacements from the base (z = 0)
+// to the end (z = 1); a tip of a swaying individual moves with its body (base.glsl's sway).
+layout(std430, binding = 7) readonly buffer MotionSlots { uint motion_slot[]; };
+layout(std430, binding = 8) readonly buffer MotionTips { ivec4 motion_tip[]; };
+layout(std430, binding = 9) readonly buffer MotionPoints { vec4 motion_point[]; };
+layout(std430, binding = 10) readonly buffer MotionSway { vec4 motion_sway[]; };  // 2 per
+// individual: (bend xyz, reach), (base xyz, 0)
+uniform int u_motion;
+
+vec3 chain_displacement(int first, int n, float z) {
+    float u = clamp(z, 0.0, 1.0) * float(n - 1);
+    int j = min(int(floor(u)), n - 2);
+    float f = u - float(j);
+    vec3 p0 = motion_point[first + max(j - 1, 0)].xyz;
+    vec3 p1 = motion_point[first + j].xyz;
+    vec3 p2 = motion_point[first + j + 1].xyz;
+    vec3 p3 = motion_point[first + min(j + 2, n - 1)].xyz;
+    return 0.5 * (2.0 * p1 + (p2 - p0) * f + (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3) * f * f
+                  + (3.0 * p1 - p0 - 3.0 * p2 + p3) * f * f * f);
+}
+
+vec3 sway_displacement(int s, vec3 p) {
+    vec4 bend = motion_sway[2 * s];
+    float h = clamp((p.z - motion_sway[2 * s + 1].z) / max(bend.w, 1e-6), 0.0, 1.0);
+    return bend.xyz * (h * h);
+}
+
 out vec3 v_world;
 out vec3 v_normal;
 out float v_height;
@@ -34,12 +64,25 @@ void main() {
     // the base stays put and the end moves at most u_sway tip lengths (the cull sphere is
     // grown by as much). Each instance swings on its own phase.
     float z = clamp(in_position.z, 0.0, 1.0);
-    vec3 across = vec3(u_current, 0.0) - axis * dot(vec3(u_current, 0.0), axis);
-    float swing = u_sway * sin(6.2831853 * (tip_phase(t) + frame_time() * u_sway_hz));
-    p += (t.scale * swing * z * z) * across;
-    // Normals of the bent surface: the map p -> p + f(z) across has Jacobian I + across g^T
-    // with g = f'(z) axis / scale, and across is orthogonal to axis, so n' = n - g (across . n).
-    n -= (2.0 * swing * z * dot(across, n)) * axis;
+    uint slot = u_motion == 1 ? motion_slot[in_instance] : 0xffffffffu;
+    if (slot != 0xffffffffu) {
+        ivec4 m = motion_tip[slot];
+        if (m.z >= 0) p += sway_displacement(m.z, tip_position(t));
+        if (m.x >= 0) {
+            p += chain_displacement(m.x, m.y, z);
+            // The same first-order normal as the sway's below, with the chain's slope.
+            vec3 g = (chain_displacement(m.x, m.y, z + 0.02)
+                      - chain_displacement(m.x, m.y, z - 0.02)) / (0.04 * t.scale);
+            n -= dot(g, n) * axis;
+        }
+    } else {
+        vec3 across = vec3(u_current, 0.0) - axis * dot(vec3(u_current, 0.0), axis);
+        float swing = u_sway * sin(6.2831853 * (tip_phase(t) + frame_time() * u_sway_hz));
+        p += (t.scale * swing * z * z) * across;
+        // Normals of the bent surface: p -> p + f(z) across has Jacobian I + across g^T with
+        // g = f'(z) axis / scale, and across is orthogonal to axis: n' = n - g (across . n).
+        n -= (2.0 * swing * z * dot(across, n)) * axis;
+    }
 
     v_world = p;
     v_normal = n;

@@ -18,6 +18,7 @@ layout(std430, binding = 1) readonly buffer TipBounds { float tip_bound_radius[]
 uniform float u_lod_pixels[LODS - 1]; // finest first; step to the next LOD below each
 uniform float u_sway;                 // sway amplitude as a fraction of the tip's length
 uniform float u_min_pixels;           // detail culling: drop spheres smaller on screen (0: off)
+uniform float u_motion_reach;         // the dynamics' largest displacement this frame (m)
 
 vec3 tip_position(TipInstance t) { return vec3(t.px, t.py, t.pz); }
 vec4 tip_quat(TipInstance t) {
@@ -31,11 +32,12 @@ vec3 quat_rotate(vec4 q, vec3 v) { return v + 2.0 * cross(q.xyz, cross(q.xyz, v)
 // -1 when the instance's bounding sphere is outside the frustum, else its LOD. The sphere is
 // LOD 0's bound around the tip's middle (0, 0, 0.5), grown by the sway so a bending tip never
 // pokes out of it; the LOD comes from the sphere's projected diameter in pixels, measured by
-// distance (not depth) so turning the camera does not change LODs. Spheres under
+// distance (not depth) so turning the camera does not change LODs. Grown by the dynamics'
+// reach too, so a tip the water moves stays inside it. Spheres under
 // u_min_pixels across are dropped as well (detail culling; off at 0).
 int tip_cull_lod(TipInstance t) {
     vec3 c = tip_position(t) + (0.5 * t.scale) * quat_rotate(tip_quat(t), vec3(0.0, 0.0, 1.0));
-    float r = (tip_bound_radius[tip_type(t)] + u_sway) * t.scale;
+    float r = (tip_bound_radius[tip_type(t)] + u_sway) * t.scale + u_motion_reach;
     for (int k = 0; k < 6; ++k) {
         if (dot(u_planes[k].xyz, c) + u_planes[k].w < -r) return -1;
     }

@@ -83,6 +83,9 @@ def step(x, v, rest, chain_start, k1, kb, k3, mass, buoy, length, current, surge
                 x[i, k] += h * v[i, k]
 
 
+MAX_STRETCH = 0.05  # XPBD: the most a link may stretch after a step
+
+
 @njit(cache=True)
 def _sources_near(x, a, b, length, sources, src_radius):
     """Whether any flow source is within its radius of chain a:b anywhere it can reach
@@ -339,6 +342,21 @@ def xpbd_step(x, v, rest, chain_start, k1, kb, k3, mass, buoy, current, surge_am
                         lam_rest[q, k] += dl
                         pred[q, k] += wi * dl
                         pred[p, k] -= wp * dl
+        # Links stretch at most MAX_STRETCH, root to tip (follow the leader): in a strong
+        # surge the water drags every point a frame's worth of metres, more than the
+        # iterations take back, and a tentacle would grow.
+        for i in range(a + 1, b):
+            q, p = i - a, i - a - 1
+            d0 = pred[q, 0] - pred[p, 0]
+            d1 = pred[q, 1] - pred[p, 1]
+            d2 = pred[q, 2] - pred[p, 2]
+            dist = np.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+            most = length[i] * (1.0 + MAX_STRETCH)
+            if dist > most:
+                g = most / dist
+                pred[q, 0] = pred[p, 0] + g * d0
+                pred[q, 1] = pred[p, 1] + g * d1
+                pred[q, 2] = pred[p, 2] + g * d2
         for i in range(a + 1, b):
             for k in range(3):
                 v[i, k] = (pred[i - a, k] - x[i, k]) / h

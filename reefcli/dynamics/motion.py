@@ -3,9 +3,10 @@ fish as their flow sources, and the fish. What `render --time`, the preview and 
 read.
 
     motion = ReefMotion(baked, region=(x0, y0, x1, y1), seed=1)
-    state = motion.at(1.5)        # MotionState: the same for t = 1.5 however it was reached
-    state.points                  # (N, 3) control points, world metres
-    state.bend[k]                 # individual motion.moving[k]'s sway at height motion.reach[k]
+    frame = motion.frame(1.5)     # a MotionFrame (reefcli/formats/motion.py): the same for
+                                  # t = 1.5 however it was reached
+    frame.points                  # (N, 3) control points, world metres
+    frame.bend[k]                 # individual layout.sway_individual[k]'s sway
 
 An individual's sway (``bend``) is the mean displacement of the ends of its branch chains (a
 seaweed's blades, a sea fan's twigs), at their mean height ``reach`` over its base. The
@@ -17,27 +18,17 @@ Individuals whose chains are all tips (an anemone's tentacles) do not sway as a 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 
 from reefcli.dynamics.reef_chains import reef_chains
 from reefcli.dynamics.reef_fish import FISH_GRAMMARS, reef_school
 from reefcli.dynamics.solver import Solver
+from reefcli.formats.motion import MotionFrame, MotionLayout
 
 FPS = 60  # solver and fish steps per second
 CHECKPOINT_S = 2.0  # a checkpoint every this many seconds: going back costs at most that
 VIEW_RADIUS_M = 10.0  # the region simulated around a camera by default
-
-
-@dataclass
-class MotionState:
-    t: float
-    points: np.ndarray  # (N, 3) f64 control points
-    displacement: np.ndarray  # (N, 3) f32 from the rest pose
-    bend: np.ndarray  # (M, 3) f32 per moving individual
-    fish_position: np.ndarray  # (F, 3) f64
-    fish_heading: np.ndarray  # (F,) radians about +z, from +x
 
 
 def square_region(x: float, y: float, radius: float = VIEW_RADIUS_M):
@@ -60,6 +51,10 @@ class ReefMotion:
                              sources=self.school.sources() if self.school else None,
                              checkpoint_every=int(CHECKPOINT_S * FPS))
         self._sway_tables()
+        self.layout = MotionLayout(
+            rest=self.chains.rest, chain_start=self.chains.chain_start,
+            chain_owner=soft.owner, chain_anchor=soft.anchor, sway_individual=self.moving,
+            sway_reach=self.reach, fish_individual=self.fish)
 
     def _sway_tables(self) -> None:
         """Which individuals sway, and which control points are the ends of their branch
@@ -80,24 +75,23 @@ class ReefMotion:
     def n_points(self) -> int:
         return len(self.chains)
 
-    def at(self, t: float) -> MotionState:
+    def frame(self, t: float) -> MotionFrame:
         t = max(float(t), 0.0)
         self.solver.run_to(t)
         if self.school is not None:
             self.school.run_to(t)
-        x = self.solver.x
-        disp = (x - self.chains.rest).astype(np.float32)
+        disp = (self.solver.x - self.chains.rest).astype(np.float32)
         bend = np.zeros((len(self.moving), 3), np.float32)
         if len(self.moving):
             d = disp[self._ends].astype(np.float64)
             for k in range(3):
                 bend[:, k] = np.bincount(self._group, d[:, k], len(self.moving)) / self._counts
         if self.school is not None:
-            fpos, fhead = self.school.pos.copy(), self.school.heading.copy()
+            fpos, fyaw = self.school.pos.copy(), fish_yaw(self.school.heading)
         else:
-            fpos, fhead = np.zeros((0, 3)), np.zeros(0)
-        return MotionState(t=self.solver.t, points=x.copy(), displacement=disp, bend=bend,
-                           fish_position=fpos, fish_heading=fhead)
+            fpos, fyaw = np.zeros((0, 3)), np.zeros(0)
+        return MotionFrame(layout=self.layout, t=self.solver.t, displacement=disp, bend=bend,
+                           fish_position=fpos, fish_yaw=fyaw)
 
 
 def sway_quaternions(bend: np.ndarray, reach: np.ndarray) -> np.ndarray:

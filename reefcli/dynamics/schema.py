@@ -43,7 +43,9 @@ class Dynamics(BaseModel):
 # Soft parts by grammar: tentacles (actiniaria), blades and segments (algae, seagrass),
 # twigs (gorgonian sea fans, stiffer), pulsing polyp stalks (xenia).
 GRAMMAR_DEFAULTS: dict[str, dict] = {
-    "actiniaria": {"soft": True, "stiffness": 30.0, "bending": 2.0, "friction": 0.06,
+    # A tentacle segment (about 3 x 7 mm) drags 0.5 rho Cd A u, about 0.012 N per m/s near
+    # 1 m/s: so the friction. Bending holds it within about 40 degrees in a 1 m/s surge.
+    "actiniaria": {"soft": True, "stiffness": 30.0, "bending": 6.0, "friction": 0.012,
                    "point_mass_kg": 5e-4, "contact_m": 0.004},
     "algae": {"soft": True, "stiffness": 60.0, "bending": 1.5, "friction": 0.04,
               "point_mass_kg": 4e-4, "buoyancy": 0.3, "contact_m": 0.003},

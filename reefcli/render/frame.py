@@ -72,6 +72,14 @@ class Renderer:
         self.capture = None
         self.impostors = self._impostor_pass() if impostors else None
         self._targets: dict[tuple[int, int], FrameTargets] = {}
+        self.motion = None  # reefcli/render/motion_gpu.py's MotionGpu while the reef moves
+
+    def set_motion(self, frame) -> None:
+        """The dynamics for the next frames (a reefcli.formats.motion.MotionFrame), or None:
+        the reef at rest."""
+        from reefcli.render.motion_gpu import apply_motion
+
+        apply_motion(self, frame)
 
     # -- optional passes ----------------------------------------------------------------------
     def _tip_pass(self):

@@ -165,6 +165,11 @@ class SpeciesBuffers:
         n = max(len(geom.instances), 1)
         self.frame_rows = ctx.buffer(reserve=n * INSTANCE_FLOATS * 4, dynamic=True)
         self.frame_commands = ctx.buffer(reserve=n * COMMAND_UINTS * 4, dynamic=True)
+        # The dynamics' sway per row (bend xyz at height w over the base; w = 0: still),
+        # beside the rows rather than in them: the geometry cache keeps the rows as built.
+        self.row_sway: np.ndarray | None = None
+        self.sway = ctx.buffer(np.zeros((n, 4), np.float32).tobytes(), dynamic=True)
+        self.frame_sway = ctx.buffer(reserve=n * 16, dynamic=True)
         self.cursor = 0  # rows written this frame
         self.ctx = ctx
         self._vaos = {}
@@ -179,8 +184,10 @@ class SpeciesBuffers:
             attrs = ("3f 3f 4f 2f 2f", "in_pos", "in_normal", "in_tangent", "in_uv",
                      "in_dom_uv")
             inst = self.frame_rows if per_frame else self.inst
+            sway = self.frame_sway if per_frame else self.sway
             self._vaos[key] = self.ctx.vertex_array(
-                program, [(self.vbo, *attrs), (inst, "4f 1f/i", "in_inst", "in_yaw")],
+                program, [(self.vbo, *attrs), (inst, "4f 1f/i", "in_inst", "in_yaw"),
+                          (sway, "4f/i", "in_sway")],
                 index_buffer=self.tri_ibo if plain else self.ibo,
                 index_element_size=self.index_bytes)
         return self._vaos[key]
@@ -205,6 +212,9 @@ class SpeciesBuffers:
         first = self.cursor
         self.frame_rows.write(np.ascontiguousarray(g.instances[rows]).tobytes(),
                               offset=first * INSTANCE_FLOATS * 4)
+        sway = (self.row_sway[rows] if self.row_sway is not None
+                else np.zeros((len(rows), 4), np.float32))
+        self.frame_sway.write(np.ascontiguousarray(sway).tobytes(), offset=first * 16)
         self.cursor += len(rows)
         starts = np.flatnonzero(np.r_[True, variants[1:] != variants[:-1]])
         counts = np.diff(np.r_[starts, len(rows)])
@@ -218,10 +228,21 @@ class SpeciesBuffers:
             self.frame_commands, mode=mode, count=len(cmds))
         return int(counts.sum()), int((ntri * counts).sum())
 
+    def set_motion(self, geom: SpeciesGeometry, row_sway: np.ndarray | None) -> None:
+        """The rows moved by the dynamics (``geom``: this species' geometry with the moved
+        instance rows and their boxes; the fish) and the sway of each row (None: still)."""
+        self.geom = geom
+        self.inst.write(geom.instances.tobytes() or bytes(20))
+        self.row_sway = None if row_sway is None else np.ascontiguousarray(row_sway,
+                                                                           np.float32)
+        n = max(len(geom.instances), 1)
+        self.sway.write(self.row_sway.tobytes() if self.row_sway is not None
+                        else bytes(n * 16))
+
     @property
     def nbytes(self) -> int:
         return (self.vbo.size + self.ibo.size + self.tri_ibo.size + self.inst.size
-                + self.indirect.size)
+                + self.indirect.size + self.sway.size)
 
     def commands_for(self, batches: np.ndarray) -> np.ndarray:
         parts = [self.geom.commands[f:f + c] for b in batches.tolist()
@@ -251,7 +272,8 @@ class SpeciesBuffers:
 
     def release(self) -> None:
         for obj in (*self._vaos.values(), self.vbo, self.ibo, self.tri_ibo, self.inst,
-                    self.indirect, self.frame_rows, self.frame_commands):
+                    self.indirect, self.frame_rows, self.frame_commands, self.sway,
+                    self.frame_sway):
             obj.release()
 
 

@@ -69,6 +69,7 @@ class SpeciesDraw:
             tex.repeat_x = tex.repeat_y = True
         self.param.filter = (moderngl.LINEAR, moderngl.LINEAR)
         self.roughness = look.roughness if look else 0.6
+        self.swim = None  # base.glsl's u_swim while the dynamics moves this species' fish
 
     @property
     def nbytes(self) -> int:
@@ -82,7 +83,8 @@ class SpeciesDraw:
                      u_albedo_repeat=self.repeat, u_disp_scale=1.0 if expand else 0.0,
                      u_height_max=self.height_max, u_color=self.color,
                      u_roughness=self.roughness,
-                     u_geom_normal=0.5 if (expand and self.height_max > 0) else 0.0)
+                     u_geom_normal=0.5 if (expand and self.height_max > 0) else 0.0,
+                     u_swim=self.swim or (0.0, 0.0, 0.0, 0.0))
 
     def release(self) -> None:
         self.buffers.release()

@@ -103,6 +103,9 @@ class TipPass:
         self.program = load_program(ctx, "tips", {"LODS": lods})
         self._cullers = {}
         self._culled = None  # the culler whose streams the commands describe
+        # The dynamics (reefcli/render/motion_gpu.py: bind() and reach), or None: still.
+        self.motion = None
+        self._no_motion = ctx.buffer(np.full(4, 0xFFFFFFFF, np.uint32))
         self._capture = None  # draw_range's buffers, made on first use
 
     # -- pieces the cullers share ------------------------------------------------------------
@@ -138,6 +141,7 @@ class TipPass:
         _set(program, "u_lod_pixels", self.atlas.lod_pixels)
         _set(program, "u_sway", self.sway)
         _set(program, "u_min_pixels", self.min_pixels)
+        _set(program, "u_motion_reach", self.motion.reach if self.motion else 0.0)
 
     # -- the contract --------------------------------------------------------------------------
     def culler(self, method: str | None = None):
@@ -171,6 +175,12 @@ class TipPass:
         _set(program, "u_sway", self.sway)
         _set(program, "u_sway_hz", self.sway_hz)
         _set(program, "u_current", self.current)
+        _set(program, "u_motion", 1 if self.motion else 0)
+        if self.motion:
+            self.motion.bind()
+        else:
+            for binding in (7, 8, 9, 10):
+                self._no_motion.bind_to_storage_buffer(binding)
         self.instance_buffer.bind_to_storage_buffer(0)
         self.colors.bind_to_storage_buffer(6)
         ctx.enable(ctx.DEPTH_TEST)
