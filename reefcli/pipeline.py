@@ -123,3 +123,20 @@ def run_until(reef: Reef, last: str, report: Reporter, first: str | None = None
     """Run the reef through the stages of ``planned(reef, last, first)``, in order."""
     return {name: run_stage(name, stage_args(reef, name), report)
             for name in planned(reef, last, first)}
+
+
+def motion_source(baked, position, yaw_deg: float, radius: float | None = None):
+    """The dynamics of a baked reef (reefcli.dynamics.motion.ReefMotion) that a camera at
+    ``position`` looking along ``yaw_deg`` sees: the soft parts in a square of ``radius``
+    metres (default the dynamics' view radius) around the point that far ahead of it,
+    and every fish, seeded by the reef's seed. The render command and the preview get
+    their motion here, since a stage never imports another."""
+    import math
+
+    from reefcli.dynamics.motion import VIEW_RADIUS_M, ReefMotion, square_region
+
+    r = VIEW_RADIUS_M if radius is None else float(radius)
+    x = float(position[0]) + r * math.cos(math.radians(yaw_deg))
+    y = float(position[1]) + r * math.sin(math.radians(yaw_deg))
+    seed = int(baked.ws.manifest()["stages"]["simulate"].get("seed", 0))
+    return ReefMotion(baked, square_region(x, y, r), seed=seed)

@@ -26,7 +26,7 @@ from reefcli.cli.options import (
     Steps,
     parse_region,
 )
-from reefcli.pipeline import stage
+from reefcli.pipeline import motion_source, stage
 from reefcli.report import Reporter
 
 app = typer.Typer(
@@ -250,6 +250,10 @@ def render(
              "impostors, CPU and GPU time) as JSON.", dir_okay=False)] = None,
     time: Annotated[float, typer.Option("--time", help="Animation time, seconds.", min=0.0)]
     = 0.0,
+    dynamics: Annotated[bool, typer.Option(
+        "--dynamics/--no-dynamics",
+        help="Simulate the soft parts the camera sees and the fish from t = 0 to --time "
+             "(docs/dynamics.md); off: the reef still, tips swaying in the shader.")] = True,
     no_expand: Annotated[bool, typer.Option(
         "--no-expand", help="Base meshes only: no tessellation, skin or tips.")] = False,
     wireframe: Annotated[bool, typer.Option(help="Draw triangle edges.")] = False,
@@ -264,7 +268,8 @@ def render(
     report = Reporter(quiet, json)
     args = render.Args(work=work, out=out, view=view, camera=camera, size=size, stats=stats,
                        time=time, no_expand=no_expand, wireframe=wireframe,
-                       lod_colors=lod_colors)
+                       lod_colors=lod_colors,
+                       motion=motion_source if dynamics else None)
     report.result(render.run(args, report))
 
 

@@ -28,7 +28,7 @@ from reefcli.formats.motion import MotionFrame, MotionLayout
 
 FPS = 60  # solver and fish steps per second
 CHECKPOINT_S = 2.0  # a checkpoint every this many seconds: going back costs at most that
-VIEW_RADIUS_M = 10.0  # the region simulated around a camera by default
+VIEW_RADIUS_M = 5.0  # half the square of soft parts simulated ahead of a camera
 
 
 def square_region(x: float, y: float, radius: float = VIEW_RADIUS_M):

@@ -27,6 +27,7 @@ def hud_numbers(session) -> dict:
         "window_size": list(session.window.size),
         "time_s": round(session.clock, 4),
         "paused": session.toggles.paused,
+        "dynamics": session.motion.numbers() if session.toggles.dynamics else None,
         "toggles": dict(vars(session.toggles)),
         "species_filter": session.filter.describe(),
         "pick": session.last_pick,
@@ -54,6 +55,9 @@ def hud_lines(numbers: dict) -> list[tuple[str, str]]:
         (f"showing {n['species_filter']}   t {n['time_s']:.1f} s"
          + ("  (paused)" if n["paused"] else ""), "text"),
     ]
+    dyn = n.get("dynamics")
+    lines.append((f"dynamics {dyn['control_points']:,} control points, {dyn['fish']:,} fish, "
+                  f"{dyn['step_ms']:.1f} ms a step" if dyn else "dynamics off (K)", "text"))
     pick = n["pick"]
     if pick:
         lines += pick_lines(pick)

@@ -27,6 +27,7 @@ BINDINGS: dict[str, tuple[str, str]] = {
     "v": ("save_view", "save the camera as a new view in views.json"),
     "space": ("pause", "pause / run the animation clock"),
     "period": ("step", "step the paused clock by one frame (1/30 s)"),
+    "k": ("dynamics", "dynamics: soft parts and fish move / the reef stands still"),
     "r": ("simulate", "run the simulation an ecology edit needs"),
     "p": ("screenshot", "screenshot to WORK/screenshots/"),
     "f12": ("screenshot", "screenshot to WORK/screenshots/"),

@@ -52,6 +52,9 @@ class Session:
         self.rate = FrameRate()
         self.quit = False
         self.renderer = None
+        from reefcli.preview.motion import PreviewMotion
+
+        self.motion = PreviewMotion()
         self.load()
         self.view_name = args.view or "seabed-1"
         if self.view_name not in self.views:
@@ -153,6 +156,7 @@ class Session:
                      tuple(v for k, v in vars(t).items() if k not in ("hud", "help")))
         self.idle = signature == self._signature and not moving
         if not self.idle:
+            self.renderer.set_motion(self.motion.frame(self, camera, moving))
             frame = self.renderer.render(
                 camera, self.clock, look_for(t, moving), expand=not t.base_only,
                 tips=t.tips and not t.base_only, impostors=t.impostors, terrain=t.terrain,

@@ -37,6 +37,7 @@ class Toggles:
     god_rays: bool = True
     snow: bool = True
     paused: bool = False
+    dynamics: bool = True
 
     def flip(self, name: str) -> bool:
         setattr(self, name, not getattr(self, name))

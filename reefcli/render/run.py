@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import math
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -29,6 +30,10 @@ class RenderArgs:
     no_expand: bool = False
     wireframe: bool = False
     lod_colors: bool = False
+    # (baked workspace, camera position, yaw in degrees) -> a reefcli.formats.motion.
+    # MotionSource: the dynamics of what the camera sees, at ``time`` (the CLI passes
+    # reefcli.pipeline.motion_source). None: the reef still, tips swaying in the shader.
+    motion: Callable | None = None
 
 
 def parse_size(text: str) -> tuple[int, int]:
@@ -87,8 +92,19 @@ def run(args: RenderArgs, report: Reporter) -> Result:
     name, camera = resolve_camera(args, reef, width, height, visibility_m(look))
     load_s = time.perf_counter() - t0
     t = time.perf_counter()
+    motion = {}
+    if args.motion is not None and not args.no_expand:
+        t = time.perf_counter()
+        source = args.motion(reef.baked, camera.position, camera.yaw)
+        frame_motion = source.frame(args.time)
+        motion = {"control_points": source.layout.n_points,
+                  "fish": len(source.layout.fish_individual),
+                  "dynamics_s": time.perf_counter() - t}
+    t = time.perf_counter()
     with headless_context() as ctx:
         renderer = Renderer(ctx, reef, geometry_store=GeometryStore.of_workspace(args.work))
+        if motion:
+            renderer.set_motion(frame_motion)
         upload_s = time.perf_counter() - t
         frame = renderer.render(camera, args.time, look, expand=not args.no_expand)
         error = ctx.error
@@ -100,7 +116,7 @@ def run(args: RenderArgs, report: Reporter) -> Result:
              "camera": {"position": list(camera.position), "yaw": camera.yaw,
                         "pitch": camera.pitch, "fov": camera.fov, "far": camera.far},
              "time_s": args.time, "gpu_bytes": gpu_bytes,
-             "load_s": load_s, "upload_s": upload_s}
+             "load_s": load_s, "upload_s": upload_s, "dynamics": motion or None}
     if args.stats:
         write_text(args.stats, json.dumps(stats, indent=2) + "\n")
     return Result({"out": str(args.out), **stats}, summary)

@@ -48,6 +48,7 @@ class ReefData:
     atlas: dict[str, np.ndarray] | None = None  # bake/tips.npz
     instances: dict[str, np.ndarray] | None = None  # bake/instances.npz
     source: Path | None = None
+    baked: object = None  # the BakedWorkspace it was read from (the dynamics read it too)
 
     # -- per individual ---------------------------------------------------------------------
     def species_members(self, sid: str) -> np.ndarray:
@@ -78,11 +79,32 @@ class ReefData:
         return len(self.batches["species"])
 
     def clownfish_host(self) -> int | None:
-        """Population index of the largest Heteractis (or Amphiprion) individual, if any."""
-        hosts = [sid for sid in self.species_ids
-                 if sid.startswith(("heteractis", "amphiprion"))]
+        """Population index of the largest host anemone with a guest: an individual of a
+        species another species names as its ``ecology.host`` (Heteractis for Amphiprion),
+        with one of that species within its radius plus the guest's host distance. Without
+        one, the largest Heteractis or Amphiprion individual, if any."""
         best, best_r = None, -1.0
-        for sid in hosts:
+        species = getattr(self.baked, "species", None) or []
+        for guest in species:
+            host = guest.ecology.host
+            if host not in self.species_ids or guest.id not in self.species_ids:
+                continue
+            hosts, guests = self.species_members(host), self.species_members(guest.id)
+            if not len(hosts) or not len(guests):
+                continue
+            from scipy.spatial import cKDTree
+
+            reach = self.pop.radius[hosts] + float(guest.ecology.host_distance_m or 0.0)
+            d, _ = cKDTree(np.column_stack([self.pop.x[guests], self.pop.y[guests]])).query(
+                np.column_stack([self.pop.x[hosts], self.pop.y[hosts]]))
+            hosted = hosts[d <= reach]
+            if len(hosted):
+                i = int(hosted[int(np.argmax(self.pop.radius[hosted]))])
+                if self.pop.radius[i] > best_r:
+                    best, best_r = i, float(self.pop.radius[i])
+        if best is not None:
+            return best
+        for sid in (s for s in self.species_ids if s.startswith(("heteractis", "amphiprion"))):
             sel = self.species_members(sid)
             if len(sel):
                 i = sel[int(np.argmax(self.pop.radius[sel]))]
@@ -108,4 +130,5 @@ def load_reef(work: str | Path) -> ReefData:
     return ReefData(decoded=baked.decoded, species=sorted(baked.decoded), pop=baked.pop,
                     species_ids=list(baked.species_ids), z=baked.z, source=baked.ws.root,
                     batches=baked.batches, depth=baked.depth, pixel_size=baked.pixel_size,
-                    skins=skins, looks=looks, atlas=baked.atlas, instances=baked.instances)
+                    skins=skins, looks=looks, atlas=baked.atlas, instances=baked.instances,
+                    baked=baked)
