@@ -27,6 +27,7 @@ _MODULES = {
     "decode": ("reefcli.decode.run", "DecodeArgs"),
     "bake": ("reefcli.bake.run", "BakeArgs"),
     "package": ("reefcli.package.build", "PackageArgs"),
+    "animate": ("reefcli.dynamics.animate", "AnimateArgs"),
     "thumbnails": ("reefcli.render.thumbnails", "ThumbnailsArgs"),
     "render": ("reefcli.render.run", "RenderArgs"),
     "sheet": ("reefcli.render.sheet", "SheetArgs"),
@@ -131,12 +132,8 @@ def motion_source(baked, position, yaw_deg: float, radius: float | None = None):
     metres (default the dynamics' view radius) around the point that far ahead of it,
     and every fish, seeded by the reef's seed. The render command and the preview get
     their motion here, since a stage never imports another."""
-    import math
+    from reefcli.dynamics.motion import VIEW_RADIUS_M, ReefMotion, view_region
 
-    from reefcli.dynamics.motion import VIEW_RADIUS_M, ReefMotion, square_region
-
-    r = VIEW_RADIUS_M if radius is None else float(radius)
-    x = float(position[0]) + r * math.cos(math.radians(yaw_deg))
-    y = float(position[1]) + r * math.sin(math.radians(yaw_deg))
+    region = view_region(position, yaw_deg, VIEW_RADIUS_M if radius is None else radius)
     seed = int(baked.ws.manifest()["stages"]["simulate"].get("seed", 0))
-    return ReefMotion(baked, square_region(x, y, r), seed=seed)
+    return ReefMotion(baked, region, seed=seed)

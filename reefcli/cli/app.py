@@ -8,6 +8,7 @@ from typing import Annotated
 
 import typer
 
+from reefcli.cli.animate_command import animate
 from reefcli.cli.build_command import build
 from reefcli.cli.guard import guarded
 from reefcli.cli.options import (
@@ -37,6 +38,7 @@ app = typer.Typer(
 
 # The main command first: `reefcli --help` lists the commands in this order.
 app.command(name="build")(guarded(build))
+app.command(name="animate")(guarded(animate))
 
 
 class SchemaName(StrEnum):

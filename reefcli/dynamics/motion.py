@@ -35,10 +35,20 @@ def square_region(x: float, y: float, radius: float = VIEW_RADIUS_M):
     return (x - radius, y - radius, x + radius, y + radius)
 
 
+def view_region(position, yaw_deg: float, radius: float = VIEW_RADIUS_M):
+    """The square of soft parts a camera sees: ``radius`` around the point that far ahead
+    of it (x0, y0, x1, y1)."""
+    x = float(position[0]) + radius * math.cos(math.radians(yaw_deg))
+    y = float(position[1]) + radius * math.sin(math.radians(yaw_deg))
+    return square_region(x, y, radius)
+
+
 class ReefMotion:
     def __init__(self, baked, region=None, individuals=None, *, seed: int = 0,
-                 fish: bool = True, collisions: bool = True):
-        soft = reef_chains(baked, region, individuals)
+                 fish: bool = True, collisions: bool = True, first_branch: bool = False):
+        """``first_branch``: only each individual's first branch chain (its sway, cheaply:
+        `animate` outside its region)."""
+        soft = reef_chains(baked, region, individuals, first_branch=first_branch)
         self.soft = soft
         self.chains = soft.chains
         has_fish = any(dict(sp.shape).get("grammar") in FISH_GRAMMARS for sp in baked.species)

@@ -58,9 +58,11 @@ def tip_anchors(arrays: dict, variant: int, chains: list[int]) -> list[int]:
 
 
 def reef_chains(baked, region: tuple[float, float, float, float] | None = None,
-                individuals: np.ndarray | None = None) -> ReefChains:
+                individuals: np.ndarray | None = None, first_branch: bool = False
+                ) -> ReefChains:
     """The soft chains; ``region`` (x0, y0, x1, y1 metres) or ``individuals`` (population
-    indices) limit which individuals move; default all soft ones."""
+    indices) limit which individuals move; default all soft ones. ``first_branch``: only
+    the first branch chain of each (an individual's sway, without its every twig)."""
     from reefcli.ecology.waves import wavenumber
     from reefcli.formats.environment import read_environment
     from reefcli.site import resolve_site
@@ -93,6 +95,10 @@ def reef_chains(baked, region: tuple[float, float, float, float] | None = None,
         for c, v in enumerate(np.asarray(arrays["chain_variant"]).tolist()):
             by_variant.setdefault(int(v), []).append(c)
         anchors = {v: tip_anchors(arrays, v, cs) for v, cs in by_variant.items()}
+        if first_branch:
+            by_variant = {v: [c for c, a in zip(cs, anchors[v], strict=True) if a < 0][:1]
+                          for v, cs in by_variant.items()}
+            anchors = {v: [-1] * len(cs) for v, cs in by_variant.items()}
         for k in np.flatnonzero(keep).tolist():
             i = int(members[k])
             variant, scale = int(arrays["variant"][k]), float(arrays["scale"][k])

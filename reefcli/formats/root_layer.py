@@ -7,6 +7,7 @@ from reefcli.io.atomic import atomic_path
 from reefcli.version import __version__
 
 ROOT_PRIM = "/Reef"
+TIME_FIELDS = ("startTimeCode", "endTimeCode", "timeCodesPerSecond", "framesPerSecond")
 
 
 def new_layer_stage(path):
@@ -34,4 +35,13 @@ def write_root_layer(ws: Workspace) -> None:
         layer.customLayerData = {"reefcli:version": __version__,
                                  "reefcli:stages": " ".join(present)}
         layer.documentation = "reefcli workspace; see manifest.json beside this file"
+        # The animation's time codes (a stage layer with time samples: animate), so that
+        # DCC tools opening the workspace play it back.
+        from pxr import Sdf
+
+        for s in present:
+            sub = Sdf.Layer.OpenAsAnonymous(str(ws.layer_path(s)))  # as on disk now
+            for name in TIME_FIELDS:
+                if sub is not None and sub.pseudoRoot.HasInfo(name):
+                    layer.pseudoRoot.SetInfo(name, sub.pseudoRoot.GetInfo(name))
         stage.GetRootLayer().Save()
