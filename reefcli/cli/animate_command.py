@@ -13,8 +13,8 @@ from reefcli.cli.options import Json, Quiet
 def animate(
     work: Annotated[Path, typer.Argument(help="Workspace folder (after bake or build).",
                                          file_okay=False)],
-    frames: Annotated[int, typer.Option(help="Frames to write.", min=1)] = 48,
-    fps: Annotated[float, typer.Option(help="Frames per second.", min=0.001)] = 24.0,
+    frames: Annotated[int, typer.Option(help="Frames to write.")] = 48,
+    fps: Annotated[float, typer.Option(help="Frames per second.")] = 24.0,
     region: Annotated[str | None, typer.Option(
         help="Where control chains become curves: x0,y0,x1,y1 in metres, or a view's name "
              "[default: the squares every view of views.json looks at].")] = None,

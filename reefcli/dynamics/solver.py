@@ -70,7 +70,8 @@ class ChainSet:
             raise ReefError("chains: mass must be > 0 and k1, kb, k3, contact >= 0")
         self.surge_amp = np.ascontiguousarray(np.broadcast_to(self.surge_amp, (n, 3)),
                                               np.float64)
-        heads = np.flatnonzero(np.r_[True, self.cluster[1:] != self.cluster[:-1]])
+        heads = np.flatnonzero(np.r_[True, self.cluster[1:] != self.cluster[:-1]]) if n \
+            else np.zeros(0, np.int64)
         if len(np.unique(self.cluster)) != len(heads):
             raise ReefError("chains: the chains of one cluster must be stored together")
         self.cluster_start = np.r_[heads, n].astype(np.int64)

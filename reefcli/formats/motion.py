@@ -48,14 +48,6 @@ class MotionFrame:
         return self.layout.rest + self.displacement
 
 
-def sway_offset(bend: np.ndarray, reach: np.ndarray, height: np.ndarray) -> np.ndarray:
-    """The sway's displacement at ``height`` over an individual's base: bend * (h / reach)^2,
-    h clamped to 0..reach. The renderer bends base meshes and rigid tips so (shaders), and
-    tests check it against this."""
-    h = np.clip(np.asarray(height, np.float64) / np.maximum(reach, 1e-9), 0.0, 1.0)
-    return np.asarray(bend, np.float64) * (h * h)[..., None]
-
-
 class MotionSource(Protocol):
     layout: MotionLayout
 

@@ -42,37 +42,12 @@ class MotionGpu:
         self.tips = renderer.tips
         self.moving_tips = 0
         if self.tips is not None:
-            slots, table = self._tip_tables(reef.instances["individual"])
+            slots, table = tip_tables(reef.instances["individual"], layout, self.sway_slot)
             self.moving_tips = len(table)
             self.slots = ctx.buffer(slots)
             self.table = ctx.buffer(table if len(table) else np.zeros((1, 4), np.int32))
         self._species_tables()
         self.reach = 0.0
-
-    def _tip_tables(self, individual: np.ndarray):
-        """Per tip instance its slot (NO_SLOT: still), and per slot its entry."""
-        lay = self.layout
-        individual = np.asarray(individual, np.int64)
-        first = np.full(len(self.sway_slot), -1, np.int64)
-        who, at = np.unique(individual, return_index=True)
-        first[who] = at
-        entries: dict[int, tuple[int, int, int]] = {}
-        starts = lay.chain_start
-        for c in np.flatnonzero(lay.chain_anchor >= 0).tolist():
-            owner = int(lay.chain_owner[c])
-            if first[owner] < 0:
-                continue
-            i = int(first[owner] + lay.chain_anchor[c])
-            entries[i] = (int(starts[c]), int(starts[c + 1] - starts[c]),
-                          int(self.sway_slot[owner]))
-        swaying = np.flatnonzero(np.isin(individual, lay.sway_individual))
-        for i in swaying.tolist():
-            entries.setdefault(i, (-1, 0, int(self.sway_slot[individual[i]])))
-        slots = np.full(len(individual), NO_SLOT, np.uint32)
-        order = sorted(entries)
-        slots[order] = np.arange(len(order), dtype=np.uint32)
-        table = np.array([(*entries[i], 0) for i in order], np.int32).reshape(-1, 4)
-        return slots, table
 
     def _species_tables(self) -> None:
         """Per species drawn, the rows that sway and the rows that are fish."""
@@ -156,6 +131,32 @@ class MotionGpu:
             sp.swim = None
         for buf in (self.points, self.sway, *((self.slots, self.table) if self.tips else ())):
             buf.release()
+
+
+def tip_tables(individual: np.ndarray, layout: MotionLayout, sway_slot: np.ndarray):
+    """Per tip instance its slot in the moving tips' table (NO_SLOT: still), and the table:
+    per slot (first control point, points, sway slot or -1, 0). An individual's instances
+    are its variant's anchors in order (bake), so a tip chain's instance is the
+    individual's first plus the chain's anchor."""
+    individual = np.asarray(individual, np.int64)
+    first = np.full(len(sway_slot), -1, np.int64)
+    who, at = np.unique(individual, return_index=True)
+    first[who] = at
+    entries: dict[int, tuple[int, int, int]] = {}
+    starts = layout.chain_start
+    for c in np.flatnonzero(layout.chain_anchor >= 0).tolist():
+        owner = int(layout.chain_owner[c])
+        if first[owner] < 0:
+            continue
+        entries[int(first[owner] + layout.chain_anchor[c])] = (
+            int(starts[c]), int(starts[c + 1] - starts[c]), int(sway_slot[owner]))
+    for i in np.flatnonzero(np.isin(individual, layout.sway_individual)).tolist():
+        entries.setdefault(i, (-1, 0, int(sway_slot[individual[i]])))
+    slots = np.full(len(individual), NO_SLOT, np.uint32)
+    order = sorted(entries)
+    slots[order] = np.arange(len(order), dtype=np.uint32)
+    table = np.array([(*entries[i], 0) for i in order], np.int32).reshape(-1, 4)
+    return slots, table
 
 
 def apply_motion(renderer, frame: MotionFrame | None) -> None:
