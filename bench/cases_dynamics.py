@@ -7,6 +7,7 @@ individual (one pass of the spatial hash), on this machine's cores; and one posi
 from __future__ import annotations
 
 import time
+from pathlib import Path
 
 import numpy as np
 from registry import case
@@ -81,4 +82,62 @@ def dynamics_step(quick: bool) -> dict:
     for n in sizes:
         for key, value in _time_steps(n, 5 if quick else 20).items():
             out[f"{n // 1000}k_{key}"] = value
+    return out
+
+
+@case
+def dynamics_reef(quick: bool) -> dict:
+    """The bundled 128k reef in motion ($REEFCLI_BENCH_WORK, or built here; quick: a small
+    reef): per paper view, the control points in the square it sees (what `render --time`
+    and the preview simulate), and one frame of 1/60 s: the XPBD step with collisions,
+    and the 615 fish; then `animate`'s default run (48 frames at 24 fps, every view)."""
+    import shutil
+    import tempfile
+
+    from reefs import baked_workspace, scale
+
+    from reefcli.dynamics.animate import AnimateArgs, run
+    from reefcli.formats.baked import load_baked
+    from reefcli.formats.views import read_views
+    from reefcli.pipeline import motion_source
+    from reefcli.report import Reporter
+
+    tmp = tempfile.mkdtemp(prefix="bench-dynamics-")
+    work = baked_workspace(tmp, scale("128k", quick))
+    baked = load_baked(work)
+    views = read_views(work)
+    if not views:
+        from reefcli.render.scene import load_reef
+        from reefcli.render.views import ensure_views
+
+        views = ensure_views(work, load_reef(work))
+    out = {}
+    for name in ("seabed-1", "seabed-2", "clownfish", "floating"):
+        v = views[name]
+        source = motion_source(baked, v["position"], v["yaw"])
+        source.frame(2 / 60)  # compiled and swaying
+        frames = []
+        for k in range(3, 3 + (5 if quick else 20)):
+            t0 = time.perf_counter()
+            source.frame(k / 60)  # the chains, with the fish stepped as their sources
+            frames.append(time.perf_counter() - t0)
+        out[f"{name}_points"] = source.n_points
+        out[f"{name}_frame_ms"] = round(1e3 * float(np.median(frames)), 2)
+    school = source.school
+    school.step()
+    t0 = time.perf_counter()
+    for _ in range(60):
+        school.step()
+    out["fish"] = len(school.pos)
+    out["fish_step_ms"] = round(1e3 * (time.perf_counter() - t0) / 60, 3)
+    copy = Path(tmp) / "animated"  # animate writes into a workspace: a copy of it
+    shutil.copytree(work, copy, ignore=shutil.ignore_patterns("package", "cache"))
+    t = time.perf_counter()
+    result = run(AnimateArgs(work=copy, frames=12 if quick else 48, fps=24.0),
+                 Reporter(quiet=True))
+    out["animate_s"] = round(time.perf_counter() - t, 2)
+    out["animate_points"] = result.data["control_points"]
+    out["animate_step_ms"] = round(result.data["step_ms"], 2)
+    out["animate_layer_mb"] = round(result.data["layer_bytes"] / 1e6, 1)
+    shutil.rmtree(tmp, ignore_errors=True)
     return out

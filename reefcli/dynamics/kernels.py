@@ -31,7 +31,7 @@ from numba import config, njit, prange
 config.THREADING_LAYER = "workqueue"  # as reefcli/simulate/kernels.py: no TBB clash
 
 SOURCE_CORE_M = 0.01  # a flow source's push is that of this distance at any closer one
-COLLIDE_CHUNKS = 16  # fixed parallel runs of clusters (results never depend on the cores)
+COLLIDE_CHUNKS = 64  # fixed parallel runs of clusters (results never depend on the cores)
 
 
 @njit(parallel=True, cache=True, fastmath=False)
@@ -144,9 +144,13 @@ def collide(x, v, cluster_start, chain_of, pinned, contact, iterations):
     n_clusters = len(cluster_start) - 1
     chunks = min(COLLIDE_CHUNKS, max(n_clusters, 1))
     found = np.zeros(chunks, np.int64)
+    # Runs of about equal points (an anemone holds a thousand times a seaweed's), found by
+    # the clusters' starts: cluster c is in the run its first point falls in.
+    edges = np.searchsorted(cluster_start[:-1], cluster_start[-1] * np.arange(chunks + 1)
+                            // chunks)
+    edges[-1] = n_clusters
     for ch in prange(chunks):
-        c0 = n_clusters * ch // chunks
-        c1 = n_clusters * (ch + 1) // chunks
+        c0, c1 = edges[ch], edges[ch + 1]
         largest = 2
         for c in range(c0, c1):
             largest = max(largest, cluster_start[c + 1] - cluster_start[c])
@@ -221,7 +225,13 @@ def _collide_cluster(x, v, a, b, chain_of, pinned, contact, iterations, keys, sl
                             j = a + qj
                             if chain_of[j] == chain_of[i] and j - i == 1:
                                 continue
-                            if _resolve(x, v, pinned, i, j, max(contact[i], contact[j])):
+                            dc = max(contact[i], contact[j])
+                            e0 = x[j, 0] - x[i, 0]
+                            e1 = x[j, 1] - x[i, 1]
+                            e2 = x[j, 2] - x[i, 2]
+                            if e0 * e0 + e1 * e1 + e2 * e2 >= dc * dc:
+                                continue  # the common case, without a square root
+                            if _resolve(x, v, pinned, i, j, dc):
                                 found += 1
         handled += found
         if found == 0:
