@@ -15,7 +15,7 @@ export UV_PROJECT_ENVIRONMENT := $(VENV)
 DEMO := demo
 DEMO_SEED ?= 1
 
-.PHONY: demo test test-latest lock lint bench clean
+.PHONY: demo test test-latest lock lint bench clean showcase
 
 $(UV): tools/uv.txt
 	rm -rf $(TOOLS)
@@ -34,6 +34,10 @@ demo: $(STAMP)
 	$(BIN)/reefcli build --out $(DEMO)/reef --seed $(DEMO_SEED)
 	@echo "Open $(DEMO)/reef/package/reef.usda (or the workspace $(DEMO)/reef/reef.usda) in any"
 	@echo "USD tool; thumbnails are in $(DEMO)/reef/thumbnails/"
+
+# The clown-fish clip of the README (examples/clownfish/showcase.sh).
+showcase: $(STAMP)
+	REEFCLI=$(BIN)/reefcli examples/clownfish/showcase.sh docs/images/clownfish.gif $(DEMO)/showcase
 
 test: $(STAMP)
 	$(BIN)/ruff check reefcli tests bench

@@ -245,13 +245,17 @@ def render(
         help="Camera as x,y,z,yaw,pitch[,fov]: metres, degrees (yaw from +x towards +y, "
              "pitch above the horizon, vertical fov).")] = None,
     size: Annotated[str, typer.Option(help="Image size, WIDTHxHEIGHT.")] = "1920x1080",
-    out: Annotated[Path, typer.Option("--out", "-o", help="PNG to write.", dir_okay=False)]
-    = Path("frame.png"),
+    out: Annotated[Path, typer.Option("--out", "-o", help="PNG (or with --frames, GIF) to "
+                                      "write.", dir_okay=False)] = Path("frame.png"),
     stats: Annotated[Path | None, typer.Option(
         help="Also write the frame's statistics (primitives, batches, tips per LOD, "
              "impostors, CPU and GPU time) as JSON.", dir_okay=False)] = None,
     time: Annotated[float, typer.Option("--time", help="Animation time, seconds.", min=0.0)]
     = 0.0,
+    frames: Annotated[int, typer.Option(
+        help="Frames to render from --time on, 1/--fps apart: a .gif --out is one animated "
+             "GIF, a .png --out numbered PNGs beside it (NAME-0000.png ...).")] = 1,
+    fps: Annotated[float, typer.Option(help="Frames per second of --frames.")] = 12.0,
     dynamics: Annotated[bool, typer.Option(
         "--dynamics/--no-dynamics",
         help="Simulate the soft parts the camera sees and the fish from t = 0 to --time "
@@ -270,7 +274,7 @@ def render(
     report = Reporter(quiet, json)
     args = render.Args(work=work, out=out, view=view, camera=camera, size=size, stats=stats,
                        time=time, no_expand=no_expand, wireframe=wireframe,
-                       lod_colors=lod_colors,
+                       lod_colors=lod_colors, frames=frames, fps=fps,
                        motion=motion_source if dynamics else None)
     report.result(render.run(args, report))
 

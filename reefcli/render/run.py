@@ -16,6 +16,7 @@ from reefcli.io.atomic import atomic_path, write_text
 from reefcli.report import Reporter, Result
 
 MAX_SIZE = 16384
+MAX_FRAMES = 10_000
 
 
 @dataclass
@@ -30,6 +31,8 @@ class RenderArgs:
     no_expand: bool = False
     wireframe: bool = False
     lod_colors: bool = False
+    frames: int = 1  # more: a clip from --time on, ``fps`` apart (out: .gif, or numbered PNGs)
+    fps: float = 12.0
     # (baked workspace, camera position, yaw in degrees) -> a reefcli.formats.motion.
     # MotionSource: the dynamics of what the camera sees, at ``time`` (the CLI passes
     # reefcli.pipeline.motion_source). None: the reef still, tips swaying in the shader.
@@ -76,6 +79,28 @@ def resolve_camera(args: RenderArgs, reef, width: int, height: int, far: float):
     return name, camera_from_view(views[name], width, height, far)
 
 
+def check(args: RenderArgs) -> None:
+    if not math.isfinite(args.time) or args.time < 0:
+        raise ReefError(f"--time {args.time}: expected seconds >= 0")
+    if not 1 <= args.frames <= MAX_FRAMES:
+        raise ReefError(f"--frames {args.frames}: expected 1 to {MAX_FRAMES:,}")
+    if not (math.isfinite(args.fps) and args.fps > 0):
+        raise ReefError(f"--fps {args.fps}: expected frames per second > 0")
+    if Path(args.out).suffix.lower() not in (".png", ".gif"):
+        raise ReefError(f"--out {args.out}: expected a .png file (frames: numbered PNGs "
+                        f"beside it) or a .gif (an animated GIF of the frames)")
+    if args.frames == 1 and Path(args.out).suffix.lower() == ".gif":
+        raise ReefError(f"--out {args.out}: a GIF needs --frames 2 or more")
+
+
+def frame_paths(out: Path, frames: int) -> list[Path]:
+    """Where the frames go: ``out`` itself for one PNG, ``<stem>-0000.png`` ... for more."""
+    out = Path(out)
+    if frames == 1:
+        return [out]
+    return [out.with_name(f"{out.stem}-{k:04d}.png") for k in range(frames)]
+
+
 def run(args: RenderArgs, report: Reporter) -> Result:
     from reefcli.gl.context import headless_context
     from reefcli.render.frame import Renderer
@@ -83,49 +108,74 @@ def run(args: RenderArgs, report: Reporter) -> Result:
     from reefcli.render.look import Look
     from reefcli.render.scene import load_reef
 
-    if not math.isfinite(args.time) or args.time < 0:
-        raise ReefError(f"--time {args.time}: expected seconds >= 0")
+    check(args)
     width, height = parse_size(args.size)
     t0 = time.perf_counter()
     reef = load_reef(args.work)
     look = Look(lod_colors=args.lod_colors, wireframe=args.wireframe)
     name, camera = resolve_camera(args, reef, width, height, visibility_m(look))
     load_s = time.perf_counter() - t0
-    t = time.perf_counter()
-    motion = {}
+    source = None
     if args.motion is not None and not args.no_expand:
-        t = time.perf_counter()
         source = args.motion(reef.baked, camera.position, camera.yaw)
-        frame_motion = source.frame(args.time)
-        motion = {"control_points": source.layout.n_points,
-                  "fish": len(source.layout.fish_individual),
-                  "dynamics_s": time.perf_counter() - t}
+    times = [args.time + k / args.fps for k in range(args.frames)]
+    images, dynamics_s = [], 0.0
     t = time.perf_counter()
     with headless_context() as ctx:
         renderer = Renderer(ctx, reef, geometry_store=GeometryStore.of_workspace(args.work))
-        if motion:
-            renderer.set_motion(frame_motion)
         upload_s = time.perf_counter() - t
-        frame = renderer.render(camera, args.time, look, expand=not args.no_expand)
-        error = ctx.error
-        if error != "GL_NO_ERROR":
-            raise ReefError(f"render: the GL driver reported {error}")
+        with report.progress(len(times) if len(times) > 1 else 0, "rendering") as advance:
+            for when in times:
+                if source is not None:
+                    t1 = time.perf_counter()
+                    renderer.set_motion(source.frame(when))  # forward from the last frame
+                    dynamics_s += time.perf_counter() - t1
+                frame = renderer.render(camera, when, look, expand=not args.no_expand)
+                error = ctx.error
+                if error != "GL_NO_ERROR":
+                    raise ReefError(f"render: the GL driver reported {error}")
+                images.append(frame.image)
+                advance(f"t = {when:.2f} s")
         gpu_bytes = renderer.gpu_bytes()
-    write_png(args.out, frame.image)
+    outputs = _write(args, images)
+    motion = None if source is None else {
+        "control_points": source.layout.n_points, "fish": len(source.layout.fish_individual),
+        "dynamics_s": dynamics_s}
     stats = {**frame.stats, "view": name,
              "camera": {"position": list(camera.position), "yaw": camera.yaw,
                         "pitch": camera.pitch, "fov": camera.fov, "far": camera.far},
-             "time_s": args.time, "gpu_bytes": gpu_bytes,
-             "load_s": load_s, "upload_s": upload_s, "dynamics": motion or None}
+             "time_s": args.time, "frames": args.frames, "fps": args.fps,
+             "gpu_bytes": gpu_bytes, "load_s": load_s, "upload_s": upload_s,
+             "dynamics": motion}
     if args.stats:
         write_text(args.stats, json.dumps(stats, indent=2) + "\n")
-    return Result({"out": str(args.out), **stats}, summary)
+    return Result({"out": str(args.out), "written": [str(p) for p in outputs], **stats},
+                  summary)
+
+
+def _write(args: RenderArgs, images: list[np.ndarray]) -> list[Path]:
+    out = Path(args.out)
+    if out.suffix.lower() == ".gif":
+        from PIL import Image
+
+        frames = [Image.fromarray(im, mode="RGB").quantize(colors=255, method=2)
+                  for im in images]
+        with atomic_path(out) as tmp:
+            frames[0].save(tmp, format="GIF", save_all=True, append_images=frames[1:],
+                           duration=round(1000 / args.fps), loop=0, optimize=False)
+        return [out]
+    paths = frame_paths(out, len(images))
+    for path, image in zip(paths, images, strict=True):
+        write_png(path, image)
+    return paths
 
 
 def summary(data: dict) -> str:
     gpu = data["frame_gpu_ms"]
     gpu = f"{gpu:.1f} ms" if isinstance(gpu, float) else gpu
-    return (f"rendered {data['view']} ({data['size'][0]}x{data['size'][1]}) to {data['out']}: "
+    clip = f"{data['frames']} frames of " if data["frames"] > 1 else ""
+    return (f"rendered {clip}{data['view']} ({data['size'][0]}x{data['size'][1]}) to "
+            f"{data['out']}: "
             f"{data['primitives']:,} primitives, {data['batches_drawn']:,} batches drawn, "
             f"{data['batches_culled']:,} culled, frame {data['frame_wall_ms']:.0f} ms "
             f"(GPU {gpu})")

@@ -199,7 +199,7 @@ def default_views(reef) -> dict[str, dict]:
         pop = reef.pop
         r = float(pop.radius[host])
         target = (float(pop.x[host]), float(pop.y[host]), float(reef.z[host]) + 0.4 * r)
-        back = max(1.2, 3.5 * r)
+        back = max(0.9, 2.4 * r)  # close: the paper's clown fish in its giant anemone
         yaw = 200.0
         ex = target[0] - back * math.cos(math.radians(yaw))
         ey = target[1] - back * math.sin(math.radians(yaw))
