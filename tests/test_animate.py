@@ -194,3 +194,34 @@ def test_animate_rejects_bad_arguments(work, runner, args, message):
     result = runner.invoke(app, ["animate", str(work), *args])
     assert result.exit_code == 2
     assert message in result.output
+
+
+def test_render_frames_make_a_clip(work, tmp_path):
+    from PIL import Image
+
+    gif = tmp_path / "clip.gif"
+    data = json.loads(run_cli("render", str(work), "--view", "clownfish", "--size", "80x48",
+                              "--frames", "4", "--fps", "8", "-o", str(gif), "--json").stdout)
+    assert data["frames"] == 4 and data["written"] == [str(gif)]
+    with Image.open(gif) as clip:
+        assert clip.n_frames == 4 and abs(clip.info["duration"] - 125) <= 10  # GIF: 10 ms
+    png = tmp_path / "f.png"
+    data = json.loads(run_cli("render", str(work), "--view", "clownfish", "--size", "80x48",
+                              "--frames", "2", "--time", "0.5", "-o", str(png),
+                              "--json").stdout)
+    assert data["written"] == [str(tmp_path / "f-0000.png"), str(tmp_path / "f-0001.png")]
+    assert not png.exists()
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--frames", "0"], "--frames 0: expected 1 to 10,000"),
+    (["--fps", "0", "--frames", "2"], "--fps 0.0: expected frames per second > 0"),
+    (["-o", "x.jpg"], "--out x.jpg: expected a .png file"),
+    (["-o", "x.gif"], "--out x.gif: a GIF needs --frames 2 or more"),
+])
+def test_render_rejects_bad_clips(work, runner, args, message):
+    from reefcli.cli.app import app
+
+    result = runner.invoke(app, ["render", str(work), *args])
+    assert result.exit_code == 2
+    assert message in result.output

@@ -312,3 +312,21 @@ def test_fullscreen_at_a_named_view(reef, x_display, tmp_path):
     assert stats["view"] == "review"
     assert stats["camera"]["position"] == pytest.approx(REVIEW["position"])
     assert image(tmp_path / "full.png").shape == (1080, 1920, 3)
+
+
+def test_space_pauses_the_dynamics_and_period_steps_them(reef, x_display, tmp_path):
+    """The reef's soft parts (its Xenia) move with the clock: paused, `.` steps it 1/30 s
+    at a time and the frame is drawn anew; K stills the reef."""
+    script = ("0 view review\n0 key space\n0 key c\n0 key n\n0 key g\n"
+              "0.3 stats a.json\n0.3 screenshot a.png\n"
+              + "".join("0.4 key period\n" for _ in range(15))
+              + "0.8 stats b.json\n0.8 screenshot b.png\n0.9 key k\n1.1 stats c.json\n"
+              "1.2 quit\n")
+    script = script.replace("stats ", f"stats {tmp_path}/").replace(
+        "screenshot ", f"screenshot {tmp_path}/")
+    preview(reef, x_display, script, tmp_path)
+    a, b, c = (json.loads((tmp_path / f"{n}.json").read_text()) for n in "abc")
+    assert a["paused"] and a["dynamics"]["control_points"] > 100
+    assert b["time_s"] - a["time_s"] == pytest.approx(0.5, abs=1e-6)
+    assert differs(image(tmp_path / "a.png"), image(tmp_path / "b.png")).any()  # drawn anew
+    assert c["dynamics"] is None and c["toggles"]["dynamics"] is False
