@@ -1,7 +1,8 @@
 """`reefcli preview` in a window: frames per second on the bundled 128k reef at 1280x720, at
 each of the paper's four views, still (full detail) and swimming (the detail while moving:
-reefcli/preview/state.py), and the time from launch to the first frame. Needs Xvfb (or a
-display) on this machine."""
+reefcli/preview/state.py), and the time from launch to the first frame; with the dynamics
+on (the square ahead of the camera: its control points, and how far its state lags the
+clock at the end of the swim). Needs Xvfb (or a display) on this machine."""
 
 from __future__ import annotations
 
@@ -76,6 +77,9 @@ def preview_128k(quick: bool) -> dict:
             out[f"{name}_still_fps"] = _delta(previous, a, "full")
             out[f"{name}_moving_fps"] = _delta(a, b, "moving")
             out[f"{name}_still_frame_ms"] = a["frame_ms"]
+            dyn = b.get("dynamics") or {}
+            out[f"{name}_dynamics_points"] = dyn.get("control_points", 0)
+            out[f"{name}_dynamics_behind_s"] = dyn.get("behind_s")
             previous = b
         return out
     finally:

@@ -80,7 +80,7 @@ def _first_at_least(keys, k):
     return lo
 
 
-@njit(parallel=True, cache=True)
+@njit(parallel=True, cache=True, nogil=True)
 def fish_step(pos, vel, heading, out_pos, out_vel, out_heading, seed, step, dt, depth, pixel,
               coral, cell_start, cell_items, grid_cell, grid_shape, group, host, home,
               speed_lo, speed_hi, accel, wander, clearance, separation, perception, school,

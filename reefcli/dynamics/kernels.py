@@ -34,7 +34,7 @@ SOURCE_CORE_M = 0.01  # a flow source's push is that of this distance at any clo
 COLLIDE_CHUNKS = 64  # fixed parallel runs of clusters (results never depend on the cores)
 
 
-@njit(parallel=True, cache=True, fastmath=False)
+@njit(parallel=True, cache=True, fastmath=False, nogil=True)
 def step(x, v, rest, chain_start, k1, kb, k3, mass, buoy, length, current, surge_amp,
          surge_phase, omega, t, sources, src_k2, src_radius, contact, h):
     """One substep of ``h`` seconds at time ``t``, in place. Per point: ``k1``, ``kb``,
@@ -130,7 +130,7 @@ def _hash(a, b, c, size):
     return ((a * 73856093) ^ (b * 19349663) ^ (c * 83492791)) & (size - 1)
 
 
-@njit(parallel=True, cache=True)
+@njit(parallel=True, cache=True, nogil=True)
 def collide(x, v, cluster_start, chain_of, pinned, contact, iterations):
     """Contacts between the control points of each cluster (an individual: its points are
     ``cluster_start[c]`` .. ``cluster_start[c + 1]``), the clusters in parallel: a pair closer
@@ -269,7 +269,7 @@ def _resolve(x, v, pinned, i, j, dc):
     return True
 
 
-@njit(parallel=True, cache=True)
+@njit(parallel=True, cache=True, nogil=True)
 def energy(x, v, rest, chain_start, k1, kb, mass, length):
     """Kinetic plus elastic energy (springs and the rest-pose pull), per chain summed."""
     n_chains = len(chain_start) - 1
@@ -288,7 +288,7 @@ def energy(x, v, rest, chain_start, k1, kb, mass, length):
     return per.sum()
 
 
-@njit(parallel=True, cache=True)
+@njit(parallel=True, cache=True, nogil=True)
 def xpbd_step(x, v, rest, chain_start, k1, kb, k3, mass, buoy, current, surge_amp,
               surge_phase, omega, t, sources, src_k2, src_radius, contact, length, h,
               iterations):

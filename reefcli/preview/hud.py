@@ -55,9 +55,7 @@ def hud_lines(numbers: dict) -> list[tuple[str, str]]:
         (f"showing {n['species_filter']}   t {n['time_s']:.1f} s"
          + ("  (paused)" if n["paused"] else ""), "text"),
     ]
-    dyn = n.get("dynamics")
-    lines.append((f"dynamics {dyn['control_points']:,} control points, {dyn['fish']:,} fish, "
-                  f"{dyn['step_ms']:.1f} ms a step" if dyn else "dynamics off (K)", "text"))
+    lines.append(_dynamics_line(n.get("dynamics")))
     pick = n["pick"]
     if pick:
         lines += pick_lines(pick)
@@ -69,6 +67,19 @@ def hud_lines(numbers: dict) -> list[tuple[str, str]]:
         lines += [(f"{kind} error: {part}", "error") for part in _wrap(message)]
     lines.append(("H / F1: keys", "text"))
     return lines
+
+
+def _dynamics_line(dyn: dict | None) -> tuple[str, str]:
+    if dyn is None:
+        return ("dynamics off (K)", "text")
+    if dyn["error"]:
+        return (f"dynamics error: {dyn['error']}", "error")
+    if dyn["time_s"] is None:
+        return ("dynamics: making the square ahead of the camera...", "text")
+    behind = f", {dyn['behind_s']:.1f} s behind the clock" if dyn["behind_s"] > 0.05 else ""
+    making = f"; making {dyn['making']}" if dyn["making"] else ""
+    return (f"dynamics {dyn['control_points']:,} control points, {dyn['fish']:,} fish, "
+            f"{dyn['step_ms']:.1f} ms a step{behind}{making}", "text")
 
 
 def pick_lines(pick: dict) -> list[tuple[str, str]]:

@@ -152,11 +152,13 @@ class Session:
         mask = self.filter.mask()
         # Nothing that the image depends on changed (the clock paused, the camera still):
         # the last image is shown again and the machine stays idle.
+        motion = self.motion.frame(self, camera, moving)
         signature = (camera, window, self.clock, id(self.renderer), self.filter.describe(),
-                     tuple(v for k, v in vars(t).items() if k not in ("hud", "help")))
+                     tuple(v for k, v in vars(t).items() if k not in ("hud", "help")),
+                     id(motion))
         self.idle = signature == self._signature and not moving
         if not self.idle:
-            self.renderer.set_motion(self.motion.frame(self, camera, moving))
+            self.renderer.set_motion(motion)
             frame = self.renderer.render(
                 camera, self.clock, look_for(t, moving), expand=not t.base_only,
                 tips=t.tips and not t.base_only, impostors=t.impostors, terrain=t.terrain,
@@ -217,6 +219,7 @@ class Session:
         write_text(path, json.dumps(hud_numbers(self), indent=2, default=_plain) + "\n")
 
     def close(self) -> None:
+        self.motion.close()
         if self.watcher is not None:
             self.watcher.close()
         if self.rebuild is not None:
