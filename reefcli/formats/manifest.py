@@ -79,8 +79,14 @@ class Workspace:
                                                         "version": __version__}, "stages": {}}
         try:
             data = json.loads(self.manifest_path.read_text(encoding="utf-8"))
-        except (OSError, json.JSONDecodeError) as exc:
-            raise ReefError(f"{self.manifest_path}: unreadable manifest ({exc})") from None
+        except (OSError, json.JSONDecodeError, UnicodeDecodeError) as exc:
+            raise ReefError(f"{self.manifest_path}: unreadable manifest ({exc}); the "
+                            f"workspace is damaged: re-run simulate into a new "
+                            f"workspace") from None
+        if not isinstance(data, dict) or not isinstance(data.get("stages", {}), dict):
+            raise ReefError(f"{self.manifest_path}: not a reefcli manifest (expected a JSON "
+                            f"object with a \"stages\" object); the workspace is damaged: "
+                            f"re-run simulate into a new workspace")
         if data.get("schema") != MANIFEST_SCHEMA:
             raise ReefError(f"{self.manifest_path}: schema {data.get('schema')!r} is not "
                             f"{MANIFEST_SCHEMA!r}; re-run simulate into a new workspace")

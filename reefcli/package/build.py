@@ -42,7 +42,7 @@ def run(args: PackageArgs, report: Reporter) -> Result:
         raise ReefError("give exactly one of --out DIR and --usdz FILE")
     if args.detail not in DETAILS:
         raise ReefError(f"--detail {args.detail!r}: expected one of {', '.join(DETAILS)}")
-    target = Path(args.out or args.usdz)
+    target = Path(args.out or args.usdz).absolute()  # "." names a folder too
     if args.usdz is not None and target.suffix != ".usdz":
         raise ReefError(f"--usdz {target}: the file name must end in .usdz")
     if args.out is not None:
