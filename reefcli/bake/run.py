@@ -150,7 +150,9 @@ def run(args: BakeArgs, report: Reporter) -> Result:
     tasks = [(loaded[sid][1], str(loaded[sid][0]), tuple(kinds[sid]), seed,
               *(str(ws.path(p)) for p in map_paths(sid))) for sid in bake]
     ws.path(MAPS_DIR).mkdir(parents=True, exist_ok=True)
-    jobs = args.jobs or os.cpu_count() or 1
+    from reefcli.io.workers import die_with_parent, worker_count
+
+    jobs = worker_count(args.jobs, report)
     results = {sid: _kept_species(ws, sid, kinds[sid], old_atlas) for sid in keep}
     with report.progress(len(tasks), "baking maps") as advance:
         if jobs == 1 or len(tasks) <= 1:
@@ -159,7 +161,8 @@ def run(args: BakeArgs, report: Reporter) -> Result:
                 results[out["sid"]] = out
                 advance(f"baked {out['sid']}")
         else:
-            with ProcessPoolExecutor(max_workers=min(jobs, len(tasks))) as ex:
+            with ProcessPoolExecutor(max_workers=min(jobs, len(tasks)),
+                                     initializer=die_with_parent) as ex:
                 for out in ex.map(_bake_species, tasks):
                     results[out["sid"]] = out
                     advance(f"baked {out['sid']}")

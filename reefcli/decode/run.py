@@ -46,6 +46,10 @@ _WORKER = _Worker()
 
 
 def _init_worker(species_dir: str, grammars_dir: str, seed: int, slot=None) -> None:
+    if slot is not None:
+        from reefcli.io.workers import die_with_parent
+
+        die_with_parent()
     if slot is not None and hasattr(os, "sched_setaffinity"):
         # manifold3d runs its booleans on TBB threads; one core per worker process keeps
         # the workers from fighting over the same cores.
@@ -116,7 +120,9 @@ def run(args: DecodeArgs, report: Reporter) -> Result:
         step = 32
         batches += [(sid, reps[i:i + step]) for i in range(0, len(reps), step)]
 
-    jobs = args.jobs or os.cpu_count() or 1
+    from reefcli.io.workers import worker_count
+
+    jobs = worker_count(args.jobs, report)
     results: dict[str, list] = {sid: [] for sid in plans}
     t = time.perf_counter()
     total = sum(counts.values())
