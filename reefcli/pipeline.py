@@ -45,11 +45,29 @@ class Stage:
     summary: Any  # (data) -> str or a rich renderable
 
 
+# The workspace each stage works on (its Args field), and whether it writes there (an
+# exclusive lock) or only reads (shared): reefcli/formats/lock.py.
+_WORKSPACE = {"simulate": ("out", True), "decode": ("work", True), "bake": ("work", True),
+              "animate": ("work", True), "thumbnails": ("work", True), "build": ("out", True),
+              "render": ("work", False), "sheet": ("work", False), "package": ("work", False)}
+
+
 def stage(name: str) -> Stage:
-    """The stage called ``name``, its module loaded."""
+    """The stage called ``name``, its module loaded; its ``run`` holds the workspace's lock
+    while it runs."""
     module_name, args_name = _MODULES[name]
     module = importlib.import_module(module_name)
-    return Stage(name, getattr(module, args_name), module.run, module.summary)
+    run = module.run
+    if name in _WORKSPACE:
+        field, exclusive = _WORKSPACE[name]
+
+        def run(args, report, _run=module.run):
+            from reefcli.formats.lock import workspace_lock
+
+            with workspace_lock(getattr(args, field), exclusive):
+                return _run(args, report)
+
+    return Stage(name, getattr(module, args_name), run, module.summary)
 
 
 def run_stage(name: str, args, report: Reporter) -> Result:

@@ -32,7 +32,8 @@ def test_a_damaged_manifest_is_named(tmp_path, runner, command, damage):
     assert result.exit_code == 2, result.output
     assert f"{ws / 'manifest.json'}: {message}" in result.output
     assert "internal error" not in result.output
-    assert sorted(p.name for p in ws.iterdir()) == before  # nothing written
+    after = sorted(p.name for p in ws.iterdir() if p.name != ".reefcli.lock")
+    assert after == before  # nothing written (but the lock, which stays, empty)
 
 
 def test_package_out_dot_is_the_current_folder(tmp_path, runner, monkeypatch):
@@ -108,3 +109,75 @@ def test_jobs_beyond_the_cores_are_capped():
     assert worker_count(10_000, report) == cores()
     assert report.lines == [f"--jobs 10000: this machine has {cores()} cores; using "
                             f"{cores()}"]
+
+
+HOLDER = """\
+import sys, time
+from reefcli.formats.lock import workspace_lock
+with workspace_lock(sys.argv[1], exclusive=sys.argv[2] == "write"):
+    print("held", flush=True)
+    time.sleep(60)
+"""
+
+
+@pytest.fixture(scope="module")
+def simulated(tmp_path_factory):
+    from tests.conftest import run_cli
+
+    work = tmp_path_factory.mktemp("locked") / "reef"
+    run_cli("build", "--region", "184,40,200,56", "--count", "40", "--steps", "0",
+            "--out", work, "--until", "simulate", "-q")
+    return work
+
+
+def _hold(tmp_path, work, mode: str):
+    import subprocess
+    import sys
+
+    script = tmp_path / "hold.py"
+    script.write_text(HOLDER)
+    proc = subprocess.Popen([sys.executable, str(script), str(work), mode],
+                            stdout=subprocess.PIPE, text=True)
+    assert proc.stdout.readline().strip() == "held"
+    return proc
+
+
+@pytest.mark.parametrize("mode, command", [("write", ["decode"]), ("write", ["info"]),
+                                           ("read", ["decode"])])
+def test_a_second_command_on_a_busy_workspace_stops_and_says_who(simulated, tmp_path,
+                                                                 runner, mode, command):
+    import signal
+
+    from reefcli.cli.app import app
+
+    proc = _hold(tmp_path, simulated, mode)
+    try:
+        result = runner.invoke(app, [*command, str(simulated)])
+    finally:
+        proc.send_signal(signal.SIGKILL)  # the lock goes with its process, however it ends
+        proc.wait()
+    if command == ["info"]:  # info only reads the manifest: it needs no lock
+        assert result.exit_code == 0, result.output
+        return
+    assert result.exit_code == 2, result.output
+    assert f"{simulated}: in use by " in result.output
+    if mode == "write":
+        assert "hold.py" in result.output and f"pid {proc.pid}" in result.output
+    # Killed, the holder left the lock free: the same command now runs.
+    assert runner.invoke(app, [*command, str(simulated), "--variants", "2"]).exit_code == 0
+
+
+def test_a_writer_removes_what_a_killed_run_left_behind(simulated, runner):
+    from reefcli.cli.app import app
+
+    left = [simulated / ".decode.k2j3.tmp.npz", simulated / "layers" / ".decode.x1.tmp.usdc",
+            simulated / ".package.a8d.tmp"]
+    for path in left[:2]:
+        path.write_bytes(b"half")
+    left[2].mkdir()
+    (left[2] / "reef.usda").write_text("#usda 1.0\n")
+    keep = simulated / ".build-hashes.json"
+    existed = keep.exists()
+    assert runner.invoke(app, ["decode", str(simulated), "--variants", "2"]).exit_code == 0
+    assert not any(p.exists() for p in left)
+    assert keep.exists() == existed

@@ -50,6 +50,8 @@ def digests(root: Path) -> dict[str, str]:
         name = path.relative_to(root).as_posix()
         if "/cache/" in f"/{name}":  # the renderer's cache: not an output (see below)
             continue
+        if path.name == ".reefcli.lock":  # the workspace's lock (reefcli/formats/lock.py)
+            continue
         data = (_normalised_manifest(path, root) if path.name == "manifest.json"
                 else path.read_bytes())
         out[name] = hashlib.sha256(data).hexdigest()

@@ -22,11 +22,14 @@ def build(report=None, **settings):
 
     from reefcli.builder.progress import BuildReporter
     from reefcli.builder.run import run
+    from reefcli.formats.lock import workspace_lock
 
     for name in ("out", "depth", "species", "grammars", "package", "usdz", "initial"):
         if settings.get(name) is not None:
             settings[name] = Path(settings[name])
-    return run(BuildArgs(**settings), report or BuildReporter(quiet=True))
+    args = BuildArgs(**settings)
+    with workspace_lock(args.out):
+        return run(args, report or BuildReporter(quiet=True))
 
 
 __all__ = ["BuildArgs", "build"]

@@ -150,7 +150,8 @@ def check_out_dir(out: Path) -> Workspace:
     ws = Workspace(out)
     if out.exists() and not out.is_dir():
         raise ReefError(f"--out: {out} exists and is not a folder")
-    if out.is_dir() and any(out.iterdir()) and not ws.exists():
+    if out.is_dir() and any(p.name != ".reefcli.lock" for p in out.iterdir()) \
+            and not ws.exists():
         raise ReefError(f"--out: {out} is a non-empty folder that is not a reefcli workspace "
                         f"(no manifest.json); refusing to write into it")
     if ws.exists():
