@@ -181,3 +181,70 @@ def test_a_writer_removes_what_a_killed_run_left_behind(simulated, runner):
     assert runner.invoke(app, ["decode", str(simulated), "--variants", "2"]).exit_code == 0
     assert not any(p.exists() for p in left)
     assert keep.exists() == existed
+
+
+@pytest.mark.parametrize("name, data, message", [
+    ("text.usdz", b"hello", "not a readable USD stage: Failed to open layer"),
+    ("empty.usdz", b"", "not a readable USD stage: Could not retrieve buffer from asset"),
+    ("syntax.usda", b'#usda 1.0\ndef Xform "A" {\n  float x = \n}\n',
+     "syntax.usda:3:3: Expected } at 'float x = '"),
+])
+def test_validate_names_a_broken_layer(tmp_path, runner, name, data, message):
+    from reefcli.cli.app import app
+
+    path = tmp_path / name
+    path.write_bytes(data)
+    result = runner.invoke(app, ["validate", str(path)])
+    assert result.exit_code == 2
+    assert message in result.output and "internal error" not in result.output
+    assert len(result.output.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize("args, message", [
+    (["terrain", "--size", "16384", "-o", "big.exr"],
+     "--size 16384: expected 16 to 8192 pixels per side"),
+    (["terrain", "--size", "8", "-o", "small.exr"], "--size 8: expected 16 to 8192"),
+    (["render", "WORK", "--size", "16384x16384"],
+     "--size '16384x16384': 268 Mpx is more than the 67 Mpx a frame may have"),
+])
+def test_sizes_beyond_the_limits_are_refused_up_front(tmp_path, runner, args, message):
+    from reefcli.cli.app import app
+
+    args = [str(tmp_path / "ws") if a == "WORK" else a for a in args]
+    args = [str(tmp_path / a) if a.endswith(".exr") else a for a in args]
+    result = runner.invoke(app, args)
+    assert result.exit_code == 2
+    assert message in result.output
+    assert not any(tmp_path.glob("*.exr"))
+
+
+BOMB = "".join(f"{k}: &{k} [{', '.join([f'*{p}'] * 10) if p else ', '.join(['x'] * 10)}]\n"
+               for p, k in zip(["", *"abcdef"], "abcdefg", strict=True))
+
+
+@pytest.mark.parametrize("make, message", [
+    (lambda p: p.write_text(BOMB), "bomb.yaml:5: expands to more than 100,000 values"),
+    (lambda p: p.write_text("id: a\nname: b\nid: c\n"), "bomb.yaml:3: id: given twice (first "
+                                                         "at line 1)"),
+    (lambda p: p.write_text("a: " + "[" * 40 + "]" * 40 + "\n"),
+     "bomb.yaml:1: nested more than 32 levels deep"),
+    (lambda p: p.mkdir(), "bomb.yaml: is a folder; expected a regular file"),
+    (lambda p: p.symlink_to("/dev/zero"), "bomb.yaml: is a device; expected a regular file"),
+    (lambda p: __import__("os").mkfifo(p), "bomb.yaml: is a FIFO; expected a regular file"),
+    (lambda p: p.write_bytes(b"#" * (5 * 2**20)), "bomb.yaml: 5.0 MB; expected a file of at "
+                                                  "most 4 MB"),
+])
+def test_species_files_that_would_bomb_the_parser_are_refused(tmp_path, runner, ramp_exr,
+                                                              make, message):
+    from reefcli.cli.app import app
+
+    folder = tmp_path / "species"
+    folder.mkdir()
+    make(folder / "bomb.yaml")
+    out = tmp_path / "reef"
+    result = runner.invoke(app, ["simulate", str(ramp_exr), "--species", str(folder),
+                                 "--out", str(out)])
+    assert result.exit_code == 2
+    assert message in result.output
+    assert "internal error" not in result.output
+    assert not out.exists()  # nothing written

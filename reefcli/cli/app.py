@@ -69,7 +69,7 @@ def terrain(
     out: Annotated[Path, typer.Option("-o", "--out", help="Depth map to write (.exr).",
                                       dir_okay=False)],
     preset: Annotated[Preset, typer.Option(help="Kind of reef.")] = Preset.fringing,
-    size: Annotated[int, typer.Option(help="Pixels per side.", min=16, max=16384)] = 1024,
+    size: Annotated[int, typer.Option(help="Pixels per side (16 to 8192).")] = 1024,
     pixel_size: Annotated[float, typer.Option(help="Metres per pixel.", min=0.01, max=100.0)]
     = 0.5,
     seed: Seed = 0,

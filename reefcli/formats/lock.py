@@ -38,12 +38,11 @@ def workspace_lock(root: str | Path, exclusive: bool = True) -> Iterator[None]:
     foreign = root.is_dir() and not workspace and any(
         p.name != LOCK_FILE for p in root.iterdir())
     if not root.is_dir() or foreign:
-        # No workspace yet (a writer makes it, or a command names the missing one), or a
-        # folder of someone else's that the command refuses: nothing of reefcli's to lock.
-        if not exclusive or root.exists():
-            yield
-            return
-        root.mkdir(parents=True, exist_ok=True)
+        # No workspace yet (the command makes it once its inputs are valid, and a bad input
+        # leaves the disk untouched; or it names the missing one), or a folder of someone
+        # else's that the command refuses: nothing of reefcli's to lock.
+        yield
+        return
     key = str(root.resolve())
     if key in _HELD:
         _HELD[key] += 1

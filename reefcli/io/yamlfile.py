@@ -113,19 +113,81 @@ def describe_error(err: dict, model: type[BaseModel]) -> str:
 _SafeLoader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 
 
-def load_yaml_mapping(path: Path) -> tuple[dict, yaml.Node | None]:
-    """Parse a YAML file into a mapping and its node tree (for line numbers)."""
+MAX_BYTES = 4 * 2**20  # a species or site file is a page of settings, not data
+MAX_DEPTH = 32  # nesting of mappings and lists
+MAX_NODES = 100_000  # values once every alias is expanded
+
+
+def read_regular_text(path: Path, max_bytes: int = MAX_BYTES) -> str:
+    """A regular file's text: a directory, device or FIFO is named as such, and a file over
+    ``max_bytes`` is refused before it is read."""
+    import stat
+
     try:
-        text = path.read_text(encoding="utf-8")
+        mode = path.stat().st_mode
     except FileNotFoundError:
         raise ReefError(f"{path}: no such file") from None
+    except OSError as exc:
+        raise ReefError(f"{path}: cannot read ({exc})") from None
+    if not stat.S_ISREG(mode):
+        kind = ("a folder" if stat.S_ISDIR(mode) else "a FIFO" if stat.S_ISFIFO(mode)
+                else "a device" if stat.S_ISCHR(mode) or stat.S_ISBLK(mode) else "not a file")
+        raise ReefError(f"{path}: is {kind}; expected a regular file")
+    size = path.stat().st_size
+    if size > max_bytes:
+        raise ReefError(f"{path}: {size / 2**20:.1f} MB; expected a file of at most "
+                        f"{max_bytes / 2**20:.0f} MB")
+    try:
+        return path.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as exc:
         raise ReefError(f"{path}: cannot read ({exc})") from None
+
+
+def check_tree(path: Path, root: yaml.Node | None) -> None:
+    """Before anything is built from the node tree: its nesting depth, its size with every
+    alias expanded (an alias bomb is a few lines that expand to billions), and keys given
+    twice in one mapping (YAML would keep the last silently)."""
+    if root is None:
+        return
+    expanded: dict[int, int] = {}
+    stack = [(root, 1, False)]
+    while stack:
+        node, depth, done = stack.pop()
+        if depth > MAX_DEPTH:
+            raise ReefError(f"{path}:{node.start_mark.line + 1}: nested more than "
+                            f"{MAX_DEPTH} levels deep")
+        children = ([v for kv in node.value for v in kv] if isinstance(node, yaml.MappingNode)
+                    else node.value if isinstance(node, yaml.SequenceNode) else [])
+        if done:
+            total = 1 + sum(expanded[id(c)] for c in children)
+            if total > MAX_NODES:
+                raise ReefError(f"{path}:{node.start_mark.line + 1}: expands to more than "
+                                f"{MAX_NODES:,} values (YAML aliases repeat what they name)")
+            expanded[id(node)] = total
+            continue
+        if id(node) in expanded:
+            continue
+        if isinstance(node, yaml.MappingNode):
+            seen: dict[str, int] = {}
+            for key, _value in node.value:
+                if isinstance(key, yaml.ScalarNode):
+                    if key.value in seen:
+                        raise ReefError(f"{path}:{key.start_mark.line + 1}: {key.value}: "
+                                        f"given twice (first at line {seen[key.value]})")
+                    seen[key.value] = key.start_mark.line + 1
+        stack.append((node, depth, True))
+        stack += [(c, depth + 1, False) for c in children if id(c) not in expanded]
+
+
+def load_yaml_mapping(path: Path) -> tuple[dict, yaml.Node | None]:
+    """Parse a YAML file into a mapping and its node tree (for line numbers)."""
+    text = read_regular_text(Path(path))
     # One parse (libyaml's where PyYAML has it): the node tree, then the data built from it
     # by the safe constructor, so line numbers and values come from the same reading.
     loader = _SafeLoader(text)
     try:
         root = loader.get_single_node()
+        check_tree(path, root)
         data = loader.construct_document(root) if root is not None else None
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark

@@ -41,10 +41,13 @@ def resolve_root(package: Path) -> Path:
 
 def validate(package: Path) -> tuple[list[Problem], list[str]]:
     """All problems found, and the names of the validators and checks that ran."""
-    from pxr import Usd
+    from pxr import Tf, Usd
 
     root = resolve_root(package)
-    stage = Usd.Stage.Open(str(root), Usd.Stage.LoadAll)
+    try:
+        stage = Usd.Stage.Open(str(root), Usd.Stage.LoadAll)
+    except Tf.ErrorException as exc:  # a broken package is a validator's normal input
+        raise ReefError(f"{root}: not a readable USD stage: {usd_reason(exc)}") from None
     if stage is None:
         raise ReefError(f"{root}: not a readable USD stage")
     problems, names = usd_validation(stage)
@@ -52,6 +55,19 @@ def validate(package: Path) -> tuple[list[Problem], list[str]]:
         problems += [Problem(f"reefcli:{name}", "error", p, m) for p, m in check(stage, root)]
         names.append(f"reefcli:{name}")
     return problems, names
+
+
+def usd_reason(exc) -> str:
+    """USD's own words from a Tf error, without its C++ frames: the first problem it
+    names (a parser's file:line:column and what it expected, or the layer it could not
+    open)."""
+    import re
+
+    reasons = re.findall(r" : '(.*?)'\s*$", str(exc), flags=re.MULTILINE | re.DOTALL)
+    if not reasons:
+        reasons = [line.strip() for line in str(exc).splitlines() if line.strip()]
+    first = reasons[0] if reasons else "unreadable"
+    return " ".join(first.split())
 
 
 def usd_validation(stage) -> tuple[list[Problem], list[str]]:

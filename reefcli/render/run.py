@@ -16,6 +16,8 @@ from reefcli.io.atomic import atomic_path, write_text
 from reefcli.report import Reporter, Result
 
 MAX_SIZE = 16384
+MAX_PIXELS = 8192 * 8192  # a frame's targets: HDR, depth, image and the passes' own
+TARGET_BYTES_PER_PIXEL = 24
 MAX_FRAMES = 10_000
 
 
@@ -48,6 +50,11 @@ def parse_size(text: str) -> tuple[int, int]:
             from None
     if not (1 <= w <= MAX_SIZE and 1 <= h <= MAX_SIZE):
         raise ReefError(f"--size {text!r}: width and height must be 1 to {MAX_SIZE} pixels")
+    if w * h > MAX_PIXELS:
+        raise ReefError(f"--size {text!r}: {w * h / 1e6:.0f} Mpx is more than the "
+                        f"{MAX_PIXELS / 1e6:.0f} Mpx a frame may have (its targets would take "
+                        f"{w * h * TARGET_BYTES_PER_PIXEL / 2**30:.1f} GiB); render smaller "
+                        f"and tile, or scale up")
     return w, h
 
 

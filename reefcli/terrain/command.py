@@ -23,10 +23,30 @@ class TerrainArgs:
     plot: bool = False
 
 
+MAX_SIZE = 8192  # pixels per side: 4 km at 0.5 m; bigger reefs come as real depth maps
+BYTES_PER_PIXEL = 40  # what generate holds at its peak (float64 noise octaves, masks)
+
+
+def check_size(size: int) -> None:
+    """Refused before anything is made: a size out of range, or one whose working arrays
+    would not fit in the memory this machine has free."""
+    import os
+
+    if not 16 <= size <= MAX_SIZE:
+        raise ReefError(f"--size {size}: expected 16 to {MAX_SIZE} pixels per side")
+    need = BYTES_PER_PIXEL * size * size
+    have = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_AVPHYS_PAGES")
+    if need > 0.8 * have:
+        raise ReefError(f"--size {size}: making it takes about {need / 2**30:.1f} GiB, more "
+                        f"than the {have / 2**30:.1f} GiB free; use a smaller --size (or a "
+                        f"coarser --pixel-size for the same extent)")
+
+
 def run(args: TerrainArgs, report: Reporter) -> Result:
     from reefcli.terrain import generate
 
     out = Path(args.out)
+    check_size(args.size)
     if out.suffix.lower() != ".exr":
         raise ReefError(f"--out: {out}: expected a file name ending in .exr")
     t = time.perf_counter()
