@@ -248,3 +248,34 @@ def test_species_files_that_would_bomb_the_parser_are_refused(tmp_path, runner, 
     assert message in result.output
     assert "internal error" not in result.output
     assert not out.exists()  # nothing written
+
+
+@pytest.fixture(scope="module")
+def baked_ws(tmp_path_factory):
+    from tests.conftest import run_cli
+
+    work = tmp_path_factory.mktemp("baked") / "reef"
+    run_cli("build", "--region", "184,40,200,56", "--count", "40", "--steps", "0",
+            "--out", work, "--until", "bake", "--jobs", "1", "-q")
+    return work
+
+
+@pytest.mark.parametrize("name, stage", [("population.npz", "simulate"),
+                                         ("decode.npz", "decode"),
+                                         ("bake/instances.npz", "bake"),
+                                         ("bake/tips.npz", "bake")])
+@pytest.mark.parametrize("damage", ["truncated", "text"])
+def test_a_damaged_archive_is_named_with_the_stage_to_rerun(baked_ws, tmp_path, runner, name,
+                                                            stage, damage):
+    from reefcli.cli.app import app
+    from tests.conftest import copy_workspace
+
+    ws = copy_workspace(baked_ws, tmp_path / "ws")
+    path = ws / name
+    data = path.read_bytes()
+    path.write_bytes(data[: len(data) // 2] if damage == "truncated" else b"not an archive")
+    result = runner.invoke(app, ["package", str(ws), "--out", str(tmp_path / "pkg")])
+    assert result.exit_code == 2, result.output
+    assert f"{path}: damaged or not a reefcli file (" in result.output
+    assert f"re-run `reefcli {stage}`" in result.output
+    assert not (tmp_path / "pkg").exists()

@@ -20,7 +20,7 @@ def read_archive(path: Path) -> dict[str, np.ndarray]:
     """Every array of a bake archive, or an error saying which stage writes it."""
     if not Path(path).is_file():
         raise ReefError(f"{path}: missing (run `reefcli bake` first)")
-    return read_npz(path)
+    return read_npz(path, "bake")
 
 
 def write_archive(path: Path, arrays: dict[str, np.ndarray]) -> None:

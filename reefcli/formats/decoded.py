@@ -79,7 +79,9 @@ def write(path: Path, species: dict[str, dict[str, np.ndarray]], tip_kinds: list
 
 
 def read(path: Path) -> tuple[dict[str, dict[str, np.ndarray]], list[str]]:
-    with np.load(path, allow_pickle=False) as data:
+    from reefcli.io.npz import damaged_as
+
+    with damaged_as(path, "decode"), np.load(path, allow_pickle=False) as data:
         species = {str(s): {} for s in data["species"]}
         for key in data.files:
             if "/" in key:

@@ -104,6 +104,8 @@ class PopulationFile:
 
 
 def read_population(path: Path) -> PopulationFile:
-    with np.load(path, allow_pickle=False) as data:
+    from reefcli.io.npz import damaged_as
+
+    with damaged_as(path, "simulate"), np.load(path, allow_pickle=False) as data:
         pop = Population.from_arrays(**{k: data[k] for k in Population.empty().arrays()})
         return PopulationFile(pop, [str(s) for s in data["species_ids"]], data["z"])

@@ -8,11 +8,14 @@ are stored uncompressed: later stages load these files often, and zlib took seco
 
 from __future__ import annotations
 
+import contextlib
 import zipfile
+from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
 
+from reefcli.errors import ReefError
 from reefcli.io.atomic import atomic_path
 
 
@@ -25,7 +28,22 @@ def write_npz(path: Path, arrays: dict[str, np.ndarray]) -> None:
                 np.lib.format.write_array(fh, np.ascontiguousarray(value), allow_pickle=False)
 
 
-def read_npz(path: Path) -> dict[str, np.ndarray]:
+@contextlib.contextmanager
+def damaged_as(path: Path, stage: str | None = None) -> Iterator[None]:
+    """Reading ``path``: a missing, truncated or foreign file (a kill mid-write, a hand
+    edit) is named as damaged, with the stage that writes it, instead of numpy's or
+    zipfile's error."""
+    rerun = f"; re-run `reefcli {stage}`" if stage else ""
+    try:
+        yield
+    except FileNotFoundError:
+        raise ReefError(f"{path}: missing{rerun}") from None
+    except (zipfile.BadZipFile, EOFError, OSError, ValueError, KeyError) as exc:
+        what = f"{type(exc).__name__}: {exc}" if str(exc) else type(exc).__name__
+        raise ReefError(f"{path}: damaged or not a reefcli file ({what}){rerun}") from None
+
+
+def read_npz(path: Path, stage: str | None = None) -> dict[str, np.ndarray]:
     """Every array of the file, loaded (no pickles)."""
-    with np.load(path, allow_pickle=False) as f:
+    with damaged_as(path, stage), np.load(path, allow_pickle=False) as f:
         return {k: f[k] for k in f.files}
