@@ -150,8 +150,7 @@ def motion_source(baked, position, yaw_deg: float, radius: float | None = None):
     metres (default the dynamics' view radius) around the point that far ahead of it,
     and every fish, seeded by the reef's seed. The render command and the preview get
     their motion here, since a stage never imports another."""
-    from reefcli.dynamics.motion import VIEW_RADIUS_M, ReefMotion, view_region
+    from reefcli.dynamics.motion import VIEW_RADIUS_M, ReefMotion, reef_seed, view_region
 
     region = view_region(position, yaw_deg, VIEW_RADIUS_M if radius is None else radius)
-    seed = int(baked.ws.manifest()["stages"]["simulate"].get("seed", 0))
-    return ReefMotion(baked, region, seed=seed)
+    return ReefMotion(baked, region, seed=reef_seed(baked))

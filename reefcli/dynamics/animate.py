@@ -62,11 +62,13 @@ def check(args: AnimateArgs) -> None:
 
 
 def run(args: AnimateArgs, report: Reporter) -> Result:
-    from reefcli.dynamics.motion import VIEW_RADIUS_M, ReefMotion
+    from reefcli.dynamics.motion import VIEW_RADIUS_M, ReefMotion, reef_seed
     from reefcli.formats.baked import load_baked
+    from reefcli.formats.manifest import now_iso
     from reefcli.formats.views import read_views
 
     check(args)
+    started = now_iso()
     t0 = time.perf_counter()
     baked = load_baked(args.work)
     ws = baked.ws
@@ -86,7 +88,7 @@ def run(args: AnimateArgs, report: Reporter) -> Result:
     inside = np.zeros(len(pop.x), bool)
     for x0, y0, x1, y1 in regions:
         inside |= (pop.x >= x0) & (pop.x <= x1) & (pop.y >= y0) & (pop.y <= y1)
-    seed = int(ws.manifest()["stages"]["simulate"].get("seed", 0))
+    seed = reef_seed(baked)
     near = ReefMotion(baked, individuals=np.flatnonzero(inside), seed=seed)
     far = ReefMotion(baked, individuals=np.flatnonzero(~inside), seed=seed, fish=False,
                      collisions=False, first_branch=True)
@@ -105,7 +107,7 @@ def run(args: AnimateArgs, report: Reporter) -> Result:
             advance(f"t = {t:.2f} s")
     t2 = time.perf_counter()
     from reefcli.dynamics.usd_layer import write_animate_layer
-    from reefcli.formats.manifest import file_record, now_iso
+    from reefcli.formats.manifest import file_record
     from reefcli.formats.root_layer import write_root_layer
     from reefcli.version import __version__
 
@@ -122,7 +124,7 @@ def run(args: AnimateArgs, report: Reporter) -> Result:
              "layer_bytes": layer.stat().st_size}
     timings = {"setup_s": setup_s, "simulate_s": step_s, "write_s": write_s,
                "total_s": time.perf_counter() - t0}
-    entry = {"tool_version": __version__, "started": now_iso(), "finished": now_iso(),
+    entry = {"tool_version": __version__, "started": started, "finished": now_iso(),
              "inputs": {"decode": file_record(ws.path("decode.npz"), ws.root),
                         "population": file_record(ws.path("population.npz"), ws.root)},
              "parameters": {"frames": args.frames, "fps": args.fps, "region": args.region,
@@ -161,7 +163,7 @@ class _Samples:
     """The per-frame arrays of each prim, gathered frame by frame."""
 
     def __init__(self, baked, near, far, frames: int):
-        from reefcli.dynamics.usd_layer import yaw_quaternions
+        from reefcli.io.sdf import yaw_quaternions
 
         self.baked, self.near, self.far = baked, near, far
         pop, sids = baked.pop, baked.species_ids
@@ -200,7 +202,8 @@ class _Samples:
 
     def add(self, k: int, near, far) -> None:
         from reefcli.dynamics.motion import sway_quaternions
-        from reefcli.dynamics.usd_layer import quat_multiply, yaw_quaternions
+        from reefcli.dynamics.usd_layer import quat_multiply
+        from reefcli.io.sdf import yaw_quaternions
 
         for sid, (mine, rows) in self._fish_rows.items():
             self.fish[sid][0][k, rows] = near.fish_position[mine]

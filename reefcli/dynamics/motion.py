@@ -31,6 +31,12 @@ CHECKPOINT_S = 2.0  # a checkpoint every this many seconds: going back costs at 
 VIEW_RADIUS_M = 5.0  # half the square of soft parts simulated ahead of a camera
 
 
+def reef_seed(baked) -> int:
+    """The seed the reef was simulated with: the dynamics' random choices (the fish's
+    wander) flow from it too."""
+    return int(baked.ws.manifest()["stages"]["simulate"].get("seed", 0))
+
+
 def square_region(x: float, y: float, radius: float = VIEW_RADIUS_M):
     return (x - radius, y - radius, x + radius, y + radius)
 

@@ -27,14 +27,6 @@ CHAINS = f"{DYNAMICS}/Chains"
 CURVE_WIDTH_M = 0.004
 
 
-def yaw_quaternions(yaw: np.ndarray) -> np.ndarray:
-    """(n, 4) x, y, z, w turns about +z."""
-    half = 0.5 * np.asarray(yaw, np.float64)
-    q = np.zeros((len(half), 4))
-    q[:, 2], q[:, 3] = np.sin(half), np.cos(half)
-    return q
-
-
 def quat_multiply(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """a then b applied as b first: the Hamilton product a * b of (x, y, z, w) rows."""
     ax, ay, az, aw = a.T

@@ -129,6 +129,14 @@ def int64s(a: np.ndarray):
     return Vt.Int64Array.FromNumpy(np.ascontiguousarray(a, dtype=np.int64).reshape(-1))
 
 
+def yaw_quaternions(yaw: np.ndarray) -> np.ndarray:
+    """(n, 4) (x, y, z, w) turns of ``yaw`` radians about +z: an instancer's orientations."""
+    half = 0.5 * np.asarray(yaw, dtype=np.float64)
+    q = np.zeros((len(half), 4))
+    q[:, 2], q[:, 3] = np.sin(half), np.cos(half)
+    return q
+
+
 def quath(xyzw: np.ndarray):
     """Unit quaternions given as (x, y, z, w) rows. Vt.QuathArray.FromNumpy reads each row as
     (i, j, k, real), the same order (checked in tests against Gf.Quath(real, imaginary))."""

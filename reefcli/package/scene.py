@@ -14,14 +14,6 @@ from reefcli.package import layout
 from reefcli.package.prototypes import SpeciesGeometry
 
 
-def yaw_quaternions(yaw: np.ndarray) -> np.ndarray:
-    """(n, 4) (x, y, z, w) turns of ``yaw`` radians about +z."""
-    half = 0.5 * np.asarray(yaw, dtype=np.float64)
-    q = np.zeros((len(half), 4))
-    q[:, 2], q[:, 3] = np.sin(half), np.cos(half)
-    return q
-
-
 def population_extent(bounds: np.ndarray, variant: np.ndarray, scale: np.ndarray,
                       positions: np.ndarray) -> np.ndarray:
     """Bounds of every instance under any yaw: per variant (xy reach, z min, z max), scaled."""
@@ -59,7 +51,7 @@ def write_scene_layer(path, sources, geometry: dict[str, SpeciesGeometry],
             positions = np.stack([pop.x[sel], pop.y[sel], sources.z[sel]], 1)
             sdf.attr(inst, "positions", types.Point3fArray, sdf.vec3f(positions))
             sdf.attr(inst, "orientations", types.QuathArray,
-                     sdf.quath(yaw_quaternions(pop.yaw[sel])))
+                     sdf.quath(sdf.yaw_quaternions(pop.yaw[sel])))
             sdf.attr(inst, "scales", types.Float3Array, sdf.vec3f(
                 np.repeat(arrays["scale"].astype(np.float32)[:, None], 3, axis=1)))
             sdf.attr(inst, "ids", types.Int64Array, sdf.int64s(pop.id[sel]))

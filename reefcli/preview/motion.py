@@ -14,7 +14,6 @@ while the old one goes on showing.
 
 from __future__ import annotations
 
-import math
 import threading
 import time
 
@@ -160,6 +159,8 @@ class PreviewMotion:
 
 
 def _ahead(camera, radius: float) -> tuple[float, float]:
-    yaw = math.radians(camera.yaw)
-    return (float(camera.position[0]) + radius * math.cos(yaw),
-            float(camera.position[1]) + radius * math.sin(yaw))
+    """The centre of the square a camera sees (reefcli.dynamics.motion.view_region)."""
+    from reefcli.dynamics.motion import view_region
+
+    x0, y0, x1, y1 = view_region(camera.position, camera.yaw, radius)
+    return (0.5 * (x0 + x1), 0.5 * (y0 + y1))
