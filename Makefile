@@ -15,7 +15,7 @@ export UV_PROJECT_ENVIRONMENT := $(VENV)
 DEMO := demo
 DEMO_SEED ?= 1
 
-.PHONY: demo test test-latest lock lint bench clean showcase
+.PHONY: demo test test-latest lock lint bench clean showcase fuzz
 
 $(UV): tools/uv.txt
 	rm -rf $(TOOLS)
@@ -42,6 +42,17 @@ showcase: $(STAMP)
 test: $(STAMP)
 	$(BIN)/ruff check reefcli tests bench
 	$(BIN)/python -m pytest -q
+
+# The whole adversarial corpus (tests/corpus: every hypothesis example, not CI's fixed sample),
+# then atheris on each parser for FUZZ_SECONDS; findings are saved under .fuzz/.
+FUZZ_SECONDS ?= 60
+FUZZ_TARGETS := species site grammar expression csv manifest views exr
+fuzz: $(STAMP)
+	$(UV) sync --quiet --locked --extra test --extra fuzz --python $(PYTHON)
+	REEFCLI_FUZZ_ALL=1 $(BIN)/python -m pytest -q tests/test_corpus_*.py
+	mkdir -p .fuzz
+	for t in $(FUZZ_TARGETS); do (cd .fuzz && ../$(BIN)/python ../tests/corpus/fuzz_parsers.py \
+		$$t -max_total_time=$(FUZZ_SECONDS)) || exit 1; done
 
 # The same suite on the newest release of every dependency that pyproject.toml allows, in a
 # separate venv, ignoring the lock: run it before `make lock`.

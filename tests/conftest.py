@@ -184,3 +184,13 @@ def decoded_reef(simulated_reef, tmp_path_factory) -> Path:
     run_until(Reef(work=ws, variants=6, jobs=2), "decode", Reporter(quiet=True),
               first="decode")
     return ws
+
+
+@pytest.fixture(scope="session")
+def small_baked_reef(tmp_path_factory) -> Path:
+    """A 16 m crop of the bundled reef built up to bake, 40 individuals: every command has
+    what it reads. Copy it before changing it."""
+    work = tmp_path_factory.mktemp("small-baked") / "reef"
+    run_cli("build", "--region", "184,40,200,56", "--count", "40", "--steps", "0", "--until",
+            "bake", "--jobs", "1", "-q", "--out", work)
+    return work

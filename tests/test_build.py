@@ -182,20 +182,32 @@ def test_jobs_do_not_change_the_package(base, tmp_path, inputs):
 
 
 def test_an_oversized_run_stops_before_simulating(tmp_path, inputs):
+    """A start over the limit is refused before the pilot run allocates it; a run whose
+    pilot grows past it is refused with the estimate, before the simulation."""
+    from types import SimpleNamespace
+
     from typer.testing import CliRunner
 
     from reefcli.cli.app import app
+    from reefcli.errors import ReefError
+    from reefcli.simulate.capacity import Estimate, check_capacity
 
     work = tmp_path / "reef"
     result = CliRunner().invoke(app, ["build", str(inputs / "depth.exr"), "--species",
                                       str(inputs / "species"), "--out", str(work),
-                                      "--steps", "20", "--count", "400",
-                                      "--max-individuals", "50", "-q"])
+                                      "--count", "400", "--max-individuals", "50", "-q"])
     assert result.exit_code == 2
-    message = result.output.strip()
-    assert message.startswith("error: this run would grow to about ")
-    assert "the limit is 50 (--max-individuals)" in message and "--region" in message
+    assert result.output.startswith("error: --count: 400 individuals to start from would ")
+    assert "the limit is 50 (--max-individuals)" in result.output
     assert not (work / "population.npz").exists()
+    grown = Estimate(final=900, peak=1200, wet_area_m2=576.0, pilot_area_m2=576.0, windows=4,
+                     memory_bytes=2**30)
+    dm = SimpleNamespace(depth=np.zeros((48, 48)), pixel_size=0.5)
+    with pytest.raises(ReefError) as err:
+        check_capacity(grown, 500, dm)
+    message = str(err.value)
+    assert message.startswith("this run would grow to about 1,200 individuals")
+    assert "the limit is 500 (--max-individuals)" in message and "--region" in message
 
 
 def test_build_with_no_arguments_builds_the_bundled_reef(tmp_path, monkeypatch, gl_ctx):

@@ -267,10 +267,19 @@ def baked_ws(tmp_path_factory):
 @pytest.mark.parametrize("damage", ["truncated", "text"])
 def test_a_damaged_archive_is_named_with_the_stage_to_rerun(baked_ws, tmp_path, runner, name,
                                                             stage, damage):
+    import json
+
     from reefcli.cli.app import app
     from tests.conftest import copy_workspace
 
     ws = copy_workspace(baked_ws, tmp_path / "ws")
+    # Without the recorded hashes (a workspace from before them), so that it is the readers'
+    # own check that speaks; with them, the file is refused before it is read, as not what
+    # manifest.json recorded (tests/test_consistency.py).
+    manifest = json.loads((ws / "manifest.json").read_text())
+    for entry in manifest["stages"].values():
+        entry.pop("hashes", None)
+    (ws / "manifest.json").write_text(json.dumps(manifest))
     path = ws / name
     data = path.read_bytes()
     path.write_bytes(data[: len(data) // 2] if damage == "truncated" else b"not an archive")
@@ -279,3 +288,32 @@ def test_a_damaged_archive_is_named_with_the_stage_to_rerun(baked_ws, tmp_path, 
     assert f"{path}: damaged or not a reefcli file (" in result.output
     assert f"re-run `reefcli {stage}`" in result.output
     assert not (tmp_path / "pkg").exists()
+
+
+def test_decode_names_the_species_file_the_user_edits(tmp_path, runner):
+    """A shape error found by decode names the user's file and its line, not the workspace's
+    copy, while the two are the same; once the user edits theirs, the copy is named."""
+    from reefcli.cli.app import app
+    from tests.conftest import slope_inputs
+
+    root = slope_inputs(tmp_path, ("porites_lobata",), ["x,y,species,radius",
+                                                        "10,10,porites_lobata,0.3"],
+                        (2.0, 12.0), cells=24, pixel=1.0)
+    species = root / "species" / "porites_lobata.yaml"
+    text = species.read_text()
+    species.write_text(text.replace('lobes: "= integer(2, 4) + floor(2 * vigor)"',
+                                    'lobes: "= integer(2, 4) / 0"'))
+    ws = tmp_path / "ws"
+    ok = runner.invoke(app, ["simulate", str(root / "depth.exr"), "--out", str(ws),
+                             "--species", str(root / "species"), "--initial",
+                             str(root / "initial.csv"), "--steps", "0", "-q"])
+    assert ok.exit_code == 0, ok.output
+    result = runner.invoke(app, ["decode", str(ws), "-q"])
+    assert result.exit_code == 2
+    line = 1 + next(k for k, t in enumerate(species.read_text().splitlines())
+                    if t.strip().startswith("lobes:"))
+    assert result.output.startswith(f"error: {species}:{line}: shape.lobes: division by zero")
+    species.write_text(species.read_text() + "\n# edited since\n")
+    result = runner.invoke(app, ["decode", str(ws), "-q"])
+    copy = ws / "inputs" / "species" / "porites_lobata.yaml"
+    assert result.output.startswith(f"error: {copy}:{line}: shape.lobes: division by zero")

@@ -241,12 +241,13 @@ def test_rerun_replaces_the_workspace_and_failed_run_keeps_it(reef_exr, tmp_path
     ok = runner.invoke(app, ["simulate", str(reef_exr), "--steps", "2", "--count", "500",
                              "--out", str(out), "--quiet"])
     assert ok.exit_code == 0
-    before = {p.name: p.read_bytes() for p in out.iterdir() if p.is_file()}
+    # The workspace's lock (reefcli/formats/lock.py) is no part of it.
+    before = {p.name: p.read_bytes() for p in out.iterdir()
+              if p.is_file() and p.name != ".reefcli.lock"}
     bad = tmp_path / "bad.exr"
     bad.write_text("not exr")
     fail = runner.invoke(app, ["simulate", str(bad), "--steps", "2", "--out", str(out)])
     assert fail.exit_code == 2
-    # The workspace's lock (reefcli/formats/lock.py) is no part of it.
     after = {p.name: p.read_bytes() for p in out.iterdir()
              if p.is_file() and p.name != ".reefcli.lock"}
     assert before == after

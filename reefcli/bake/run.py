@@ -127,7 +127,8 @@ def run(args: BakeArgs, report: Reporter) -> Result:
     loaded = _load_species(species_dir, decode_species)
     kinds = {sid: [tip_kinds[k] for k in np.unique(data[sid]["tip_kind"]).tolist()]
              for sid in decode_species}
-    _validate(loaded, kinds)
+    _validate({sid: (ws.species_source(sid), sp) for sid, (_p, sp) in loaded.items()},
+              kinds)
 
     population = ws.path(sim_entry["outputs"]["population_npz"])
     pop, species_ids, z = read_population(population)

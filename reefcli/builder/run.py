@@ -104,9 +104,16 @@ def _adopt(report) -> BuildReporter:
 
 
 def _unchanged(ws: Workspace, name: str, key: str, force: bool, *outputs: Path) -> bool:
+    """Whether stage ``name`` may be skipped: same key, and its files still the ones it
+    recorded (a build killed after a stage wrote its files but before it recorded itself
+    reruns that stage, rather than stopping at the next one). The check hashes through the
+    build's own cache, so a build with nothing to do still reads nothing."""
+    from reefcli.formats.consistency import mismatches
+
     entry = ws.manifest().get("stages", {}).get(name) if ws.exists() else None
     return (not force and entry is not None and entry.get("build_key") == key
-            and all(Path(p).exists() for p in outputs))
+            and all(Path(p).exists() for p in outputs)
+            and not mismatches(ws.root, name, entry, hashes(ws).sha256))
 
 
 # -- the stages ---------------------------------------------------------------------------------
@@ -124,6 +131,9 @@ def _terrain(args: BuildArgs, work: Path, report) -> _Step:
     if _unchanged(ws, "terrain", key, args.force, depth) and \
             ws.manifest()["stages"]["terrain"]["written"] == hashes(ws).sha256(depth):
         return step
+    from reefcli.formats.lock import begin_workspace
+
+    begin_workspace(work)  # its lock and manifest before the depth map, its first file
     terrain = stage("terrain")
     data = terrain.run(terrain.Args(out=depth, preset=args.preset, size=args.size,
                                     pixel_size=args.terrain_pixel, seed=args.seed),

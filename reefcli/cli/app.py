@@ -363,5 +363,25 @@ def info(
     report.summary(data, lambda _d: text)
 
 
+def _one_line_warnings() -> None:
+    """Warnings as one line each, without the library's source line under them: a user
+    reads "warning: overflow in multiply (reefcli/simulate/model.py:88)", not numpy's
+    internals. REEFCLI_DEBUG=1 keeps Python's own format."""
+    import os
+    import warnings
+
+    if os.environ.get("REEFCLI_DEBUG"):
+        return
+
+    def show(message, category, filename, lineno, file=None, line=None):
+        import sys
+
+        where = filename.split("site-packages/")[-1].split("/reefcli/")[-1]
+        print(f"warning: {message} ({where}:{lineno})", file=file or sys.stderr)
+
+    warnings.showwarning = show
+
+
 def main() -> None:
+    _one_line_warnings()
     app()

@@ -13,7 +13,9 @@ from reefcli.terrain.presets import preset_names
 
 Quiet = Annotated[bool, typer.Option("--quiet", "-q", help="Print nothing but errors.")]
 Json = Annotated[bool, typer.Option("--json", help="Print a JSON summary on stdout.")]
-Seed = Annotated[int, typer.Option(help="Seed of every random choice.", min=0)]
+# Seeds go into numpy's SeedSequence with the individual's id, and into int64 fields of the
+# manifest and the files; 2^63 and over would wrap or overflow there.
+Seed = Annotated[int, typer.Option(help="Seed of every random choice.", min=0, max=2**63 - 1)]
 Jobs = Annotated[int, typer.Option(help="Worker processes [default: one per core].", min=0)]
 SpeciesDir = Annotated[Path | None, typer.Option(
     help="Folder of species .yaml files [default: the bundled set].", file_okay=False)]

@@ -9,6 +9,7 @@ import numpy as np
 
 from reefcli import rng as rngs
 from reefcli.decode.shape import Shape
+from reefcli.geometry.loft import GeometryError
 from reefcli.geometry.mesh import BaseMesh
 from reefcli.geometry.union import unite
 from reefcli.grammar.errors import GrammarError
@@ -54,13 +55,23 @@ def decode_one(shape: Shape, individual: dict, seed: int) -> Decoded:
                            "vigor": float(individual["vigor"]),
                            "age": int(individual["age"]), "seed": int(individual["id"])},
                           overrides=shape.values, rng=gen)
-    word = grammar.expand(scope)
-    segments = 8
-    build = Turtle(gen, grammar.program.path, grammar.program.source, segments).run(word)
+    try:
+        word = grammar.expand(scope)
+        build = Turtle(gen, grammar.program.path, grammar.program.source, 8).run(word)
+    except GrammarError as exc:
+        # the grammar's line, and the species file whose values it was running with
+        raise GrammarError(f"{exc}\n  (decoding individual {individual['id']} of "
+                           f"{shape.species.id}, {shape.source or 'its species file'})") \
+            from None
     if not build.parts:
         raise GrammarError(f"{grammar.program.path}: individual {individual['id']} "
                            f"({shape.species.id}) has no parts: the word draws nothing")
-    mesh = unite(build.parts)
+    try:
+        mesh = unite(build.parts)
+    except GeometryError as exc:  # parts the species' values made degenerate or enormous
+        raise GrammarError(f"{grammar.program.path}: individual {individual['id']} of "
+                           f"{shape.species.id} ({shape.source or 'its species file'}): "
+                           f"{exc}") from None
     budget = grammar.budgets(scope)["triangles"]
     if len(mesh.triangles) > budget:
         raise GrammarError(f"{grammar.program.path}: individual {individual['id']} "

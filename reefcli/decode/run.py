@@ -69,14 +69,15 @@ def _decode_batch(batch):
     return sid, [decode_one(_WORKER.shapes[sid], ind, _WORKER.seed) for ind in individuals]
 
 
-def load_shapes(species_dir: Path, grammars_dir: Path) -> dict:
+def load_shapes(species_dir: Path, grammars_dir: Path, ws: Workspace | None = None) -> dict:
+    """Every species' shape; with the workspace, messages name the files the user edits."""
     from reefcli.decode.shape import load_grammars, resolve_shape
     from reefcli.species.load import load_species_dir
 
     grammars = load_grammars(grammars_dir)
     if not grammars:
         raise ReefError(f"{grammars_dir}: no .grammar files")
-    return {sp.id: resolve_shape(sp, path, grammars)
+    return {sp.id: resolve_shape(sp, ws.species_source(sp.id) if ws else path, grammars)
             for path, sp in load_species_dir(species_dir)}
 
 
@@ -90,7 +91,7 @@ def run(args: DecodeArgs, report: Reporter) -> Result:
     sim_entry = ws.require("simulate")
     species_dir = ws.path("inputs", "species")
     grammars_dir = args.grammars or data_dir("grammars")
-    shapes = load_shapes(species_dir, grammars_dir)  # validates every file up front
+    shapes = load_shapes(species_dir, grammars_dir, ws)  # validates every file up front
     _WORKER.load(str(species_dir), str(grammars_dir), shapes)
     pop, species_ids, z = read_population(ws.path(sim_entry["outputs"]["population_npz"]))
     wanted = args.species or species_ids
@@ -102,6 +103,10 @@ def run(args: DecodeArgs, report: Reporter) -> Result:
     seed = int(sim_entry["seed"])
     population = file_record(ws.path(sim_entry["outputs"]["population_npz"]), ws.root)
     members = {sid: np.flatnonzero(pop.species == k) for k, sid in enumerate(species_ids)}
+    missing = sorted(set(species_ids) - set(shapes))
+    if missing:
+        raise ReefError(f"{species_dir}: no species file for {', '.join(missing)} (population."
+                        f"npz has it); re-run `reefcli simulate`")
     fingerprints = {sid: fingerprint(shapes[sid], pop, members[sid], variants, seed)
                     for sid in species_ids}
     old, old_kinds, keep = _previous_decode(ws, args, wanted, population, fingerprints)

@@ -20,8 +20,8 @@ from reefcli.species.schema import Species
 
 def _templates(color, tip_kinds: list[str]):
     """An anonymous layer holding one prototype of each prim kind (/mesh, /controls, /tips)
-    with every attribute spec and its metadata: a variant is copied from them (one C++ call
-    per prim) and gets only its arrays, instead of a dozen Python-made specs per prim."""
+    with every attribute spec and its metadata: what each variant's prims are made of
+    (``_plan``), written once."""
     from pxr import Sdf, Vt
 
     types = Sdf.ValueTypeNames
@@ -58,12 +58,46 @@ def _templates(color, tip_kinds: list[str]):
     return layer
 
 
+def _plan(templates) -> dict:
+    """kind -> (prim type, [(field, value)], [(attribute, value type, variability,
+    [(field, value)])]): the templates read once, so that each variant's prims are authored
+    field by field in one fixed order. (Sdf.CopySpec would be one call per prim, but it
+    orders a spec's fields by where their names lie in memory, and the crate file keeps
+    that order: the same layer came out as other bytes in about one process of three.)"""
+    made = ("custom", "typeName", "variability")  # by the AttributeSpec constructor
+    plan = {}
+    for kind in ("mesh", "controls", "tips"):
+        src = templates.GetPrimAtPath(f"/{kind}")
+        meta = [(key, src.GetInfo(key)) for key in sorted(src.ListInfoKeys())
+                if key not in ("specifier", "typeName")]
+        attrs = [(a.name, a.typeName, a.variability,
+                  [(key, a.GetInfo(key)) for key in sorted(a.ListInfoKeys()) if key not in made])
+                 for a in src.attributes]
+        plan[kind] = (src.typeName, meta, attrs)
+    return plan
+
+
+def _author(parent, kind: str, plan: dict):
+    """A new ``kind`` prim under ``parent``, with the plan's attributes and metadata."""
+    from pxr import Sdf
+
+    type_name, meta, attrs = plan[kind]
+    spec = Sdf.PrimSpec(parent, kind, Sdf.SpecifierDef, type_name)
+    for key, value in meta:
+        spec.SetInfo(key, value)
+    for name, value_type, variability, fields in attrs:
+        attr = Sdf.AttributeSpec(spec, name, value_type, variability)
+        for key, value in fields:
+            attr.SetInfo(key, value)
+    return spec
+
+
 def _set(layer, prim: str, values: dict) -> None:
     for name, value in values.items():
         layer.GetAttributeAtPath(f"{prim}.{name}").default = value
 
 
-def _variant(layer, path: str, arrays: dict, v: int, templates) -> None:
+def _variant(layer, path: str, arrays: dict, v: int, plan: dict) -> None:
     """One prototype, authored straight into the layer with the Sdf API (thousands of
     variants go in per decode; the UsdGeom schema calls cost several times more)."""
     from pxr import Sdf, Vt
@@ -73,7 +107,7 @@ def _variant(layer, path: str, arrays: dict, v: int, templates) -> None:
     ps, ts = variant_slice(arrays, v, "point"), variant_slice(arrays, v, "triangle")
     points = np.ascontiguousarray(arrays["points"][ps])
     tris = arrays["triangles"][ts]
-    Sdf.CopySpec(templates, "/mesh", layer, f"{path}/mesh")
+    _author(root, "mesh", plan)
     _set(layer, f"{path}/mesh", {
         "points": Vt.Vec3fArray.FromNumpy(points),
         "faceVertexCounts": Vt.IntArray.FromNumpy(np.full(len(tris), 3, np.int32)),
@@ -87,7 +121,7 @@ def _variant(layer, path: str, arrays: dict, v: int, templates) -> None:
     c0, c1 = np.searchsorted(arrays["chain_variant"], [v, v + 1])  # chains are by variant
     if c1 > c0:
         off = arrays["chain_offsets"]
-        Sdf.CopySpec(templates, "/controls", layer, f"{path}/controls")
+        _author(root, "controls", plan)
         _set(layer, f"{path}/controls", {
             "points": Vt.Vec3fArray.FromNumpy(
                 np.ascontiguousarray(arrays["chain_points"][off[c0]:off[c1]])),
@@ -98,7 +132,7 @@ def _variant(layer, path: str, arrays: dict, v: int, templates) -> None:
 
     tp = variant_slice(arrays, v, "tip")
     if tp.stop > tp.start:
-        Sdf.CopySpec(templates, "/tips", layer, f"{path}/tips")
+        _author(root, "tips", plan)
         _set(layer, f"{path}/tips", {
             "points": Vt.Vec3fArray.FromNumpy(np.ascontiguousarray(arrays["tip_position"][tp])),
             "normals": Vt.Vec3fArray.FromNumpy(
@@ -136,10 +170,10 @@ def write_decode_layer(path: Path, species: list[Species], data: dict[str, dict]
             inst = UsdGeom.PointInstancer(stage.OverridePrim(base))
             k = len(arrays["point_offsets"]) - 1
             layer = stage.GetRootLayer()
-            templates = _templates(sp.material.rgb, tip_kinds)
+            plan = _plan(_templates(sp.material.rgb, tip_kinds))
             with Sdf.ChangeBlock():
                 for v in range(k):
-                    _variant(layer, f"{base}/Prototypes/v{v:05d}", arrays, v, templates)
+                    _variant(layer, f"{base}/Prototypes/v{v:05d}", arrays, v, plan)
             # CreatePrimInLayer made Prototypes an `over`: plain traversals skip it.
             targets = [Sdf.Path(f"{base}/Prototypes/v{v:05d}") for v in range(k)]
             inst.CreatePrototypesRel().SetTargets(targets)

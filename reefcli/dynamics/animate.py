@@ -70,7 +70,7 @@ def run(args: AnimateArgs, report: Reporter) -> Result:
     check(args)
     started = now_iso()
     t0 = time.perf_counter()
-    baked = load_baked(args.work)
+    baked = load_baked(args.work, carry=False)  # it replaces layers/animate.usdc
     ws = baked.ws
     radius = VIEW_RADIUS_M if args.radius is None else float(args.radius)
     views = read_views(ws.root)

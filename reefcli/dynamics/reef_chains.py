@@ -78,7 +78,7 @@ def reef_chains(baked, region: tuple[float, float, float, float] | None = None,
         arrays = baked.decoded.get(sp.id)
         if arrays is None or not len(arrays.get("chain_variant", ())):
             continue
-        dyn = dynamics_section(sp, ws.path("inputs", "species", f"{sp.id}.yaml"))
+        dyn = dynamics_section(sp, ws.species_source(sp.id))
         if not dyn.soft:
             continue
         members = baked.individuals(sp.id)

@@ -25,10 +25,10 @@ from pathlib import Path
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from reefcli.errors import ReefError
+from reefcli.io.fields import StrictModel
 
 
-class Dynamics(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+class Dynamics(StrictModel):
 
     soft: bool = Field(False, description="Whether the species' control chains move.")
     stiffness: float = Field(40.0, gt=0, le=1e5, description="k1, N/m (eq. 1).")

@@ -2,9 +2,11 @@
 
 ``load_baked(work)`` reads the manifest's simulate, decode and bake entries and every file
 they list: population.npz, decode.npz, environment.exr (the depth), the species files copied
-into inputs/, the skin map files of every decoded species and the bake archives. It checks
-that they belong together (every species has a file and as many decoded individuals as the
-population has), so each reader can trust them. The pixel size is the simulate stage's
+into inputs/, the skin map files of every decoded species and the bake archives. Each
+stage's files must be the ones its entry recorded (``Workspace.require``: a truncated
+layers/bake.usdc is refused too, though nothing here reads it), and they must belong
+together (every species has a file and as many decoded individuals as the population has),
+so each reader can trust them. The pixel size is the simulate stage's
 parameter as recorded (the EXR header holds it only to float32 precision).
 """
 
@@ -58,7 +60,9 @@ class BakedWorkspace:
         return np.flatnonzero(self.pop.species == self.species_ids.index(sid))
 
 
-def load_baked(work: str | Path) -> BakedWorkspace:
+def load_baked(work: str | Path, carry: bool = True) -> BakedWorkspace:
+    """The baked workspace at ``work``; with ``carry``, the carried stages' layers too (not
+    for animate, which writes its own again: a damaged one must not stop it)."""
     from reefcli.species.load import load_species_dir
 
     ws = Workspace(work)
@@ -101,9 +105,10 @@ def load_baked(work: str | Path) -> BakedWorkspace:
         setattr(baked, "atlas" if name == "tips" else name,
                 read_archive(_listed(ws, outputs.get(name, default))))
     stages = ws.manifest().get("stages", {})
-    for stage in CARRIED_STAGES:
+    for stage in CARRIED_STAGES if carry else ():
         if stage in stages:
-            baked.carried[stage] = _listed(ws, stages[stage].get("outputs", {}).get(
+            entry = ws.require(stage)  # its layer as it recorded it
+            baked.carried[stage] = _listed(ws, entry.get("outputs", {}).get(
                 "layer", f"layers/{stage}.usdc"))
     return baked
 

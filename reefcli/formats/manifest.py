@@ -18,8 +18,9 @@ import shutil
 from pathlib import Path
 
 from reefcli.errors import ReefError
+from reefcli.formats import consistency
 from reefcli.io import atomic
-from reefcli.io.hashing import sha256_file
+from reefcli.io.hashing import sha256_cached
 from reefcli.version import __version__
 
 MANIFEST_SCHEMA = "reefcli.manifest/1"
@@ -44,7 +45,7 @@ def file_record(path: Path, root: Path | None = None) -> dict:
             shown = str(path.relative_to(Path(root).resolve()))
         except ValueError:
             pass
-    return {"path": shown, "sha256": sha256_file(path), "bytes": path.stat().st_size}
+    return {"path": shown, "sha256": sha256_cached(path), "bytes": path.stat().st_size}
 
 
 class Workspace:
@@ -79,7 +80,7 @@ class Workspace:
                                                         "version": __version__}, "stages": {}}
         try:
             data = json.loads(self.manifest_path.read_text(encoding="utf-8"))
-        except (OSError, json.JSONDecodeError, UnicodeDecodeError) as exc:
+        except (OSError, ValueError, RecursionError) as exc:  # not JSON, not UTF-8, too deep
             raise ReefError(f"{self.manifest_path}: unreadable manifest ({exc}); the "
                             f"workspace is damaged: re-run simulate into a new "
                             f"workspace") from None
@@ -90,16 +91,27 @@ class Workspace:
         if data.get("schema") != MANIFEST_SCHEMA:
             raise ReefError(f"{self.manifest_path}: schema {data.get('schema')!r} is not "
                             f"{MANIFEST_SCHEMA!r}; re-run simulate into a new workspace")
+        problem = _shape_problem(data)
+        if problem:
+            raise ReefError(f"{self.manifest_path}: not a reefcli manifest ({problem}); the "
+                            f"workspace is damaged: re-run the stage, or simulate into a new "
+                            f"workspace")
         return data
 
     def require(self, stage: str) -> dict:
-        """The manifest entry of ``stage``, or a clear error when it has not run here."""
+        """The manifest entry of ``stage``, or a clear error when it has not run here or
+        its files are not the ones it recorded (reefcli/formats/consistency.py): every
+        command reads an upstream stage through here, so none reads a file the manifest
+        does not describe."""
         if not self.root.is_dir():
             raise ReefError(f"{self.root}: no such workspace folder")
         entry = self.manifest().get("stages", {}).get(stage)
         if entry is None:
             raise ReefError(f"{self.root}: stage {stage!r} has not run in this workspace "
                             f"(run `reefcli {stage}` first)")
+        found = consistency.mismatches(self.root, stage, entry)
+        if found:
+            raise ReefError(consistency.describe(self.root, found))
         return entry
 
     def record(self, stage: str, entry: dict) -> None:
@@ -116,6 +128,9 @@ class Workspace:
             if _stage_rank(other) > _stage_rank(stage) and not (
                     stage in LEAF_STAGES and other in LEAF_STAGES):
                 previous[other] = stages.pop(other)
+        # The files as they lie now, all written: what require() later checks them against.
+        entry = {**entry, "hashes": consistency.output_hashes(self.root,
+                                                             entry.get("outputs", {}))}
         stages[stage] = entry
         data["stages"] = {k: stages[k] for k in sorted(stages, key=_stage_rank)}
         data["previous"] = {k: previous[k] for k in sorted(previous, key=_stage_rank)}
@@ -138,6 +153,22 @@ class Workspace:
         data = self.manifest()
         return data.get("stages", {}).get(stage) or data.get("previous", {}).get(stage)
 
+    def species_source(self, sid: str) -> Path:
+        """The species file to name in a message about species ``sid``: the one the user
+        edits (simulate's recorded input) while it still matches the workspace's copy line
+        for line, else the copy the stages read."""
+        from reefcli.io.hashing import sha256_file
+
+        copy = self.path("inputs", "species", f"{sid}.yaml")
+        try:
+            record = self.manifest()["stages"]["simulate"]["inputs"]["species"][sid]
+            original = Path(record["path"])
+            if original.is_file() and sha256_file(original) == sha256_file(copy):
+                return original
+        except (KeyError, TypeError, OSError, ReefError):
+            pass
+        return copy
+
     def copy_input(self, source: Path, *dest: str) -> Path:
         target = self.path("inputs", *dest)
         with atomic.atomic_path(target) as tmp:
@@ -145,9 +176,40 @@ class Workspace:
         return target
 
 
+# The types every reader of a stage entry relies on (the values are checked where read).
+_ENTRY_FIELDS = {"inputs": dict, "parameters": dict, "outputs": dict, "stats": dict,
+                 "timings": dict, "hashes": dict, "started": str, "finished": str,
+                 "tool_version": str}
+
+
+def _shape_problem(data: dict) -> str | None:
+    """What makes a parsed manifest other than reefcli writes it, or None."""
+    tool = data.get("tool", {})
+    if not isinstance(tool, dict) or not isinstance(tool.get("version", ""), str):
+        return "tool: expected {\"name\": ..., \"version\": text}"
+    for group in ("stages", "previous"):
+        stages = data.get(group, {})
+        if not isinstance(stages, dict):
+            return f"{group}: expected an object of stages"
+        for name, entry in stages.items():
+            if not isinstance(entry, dict):
+                return f"{group}.{name}: expected an object"
+            for key, kind in _ENTRY_FIELDS.items():
+                if key in entry and not isinstance(entry[key], kind):
+                    return (f"{group}.{name}.{key}: expected "
+                            f"{'an object' if kind is dict else 'text'}")
+            seed = entry.get("seed", 0)
+            if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed < 2**63:
+                return f"{group}.{name}.seed: expected a whole number in 0..2^63-1"
+    return None
+
+
 def check_out_dir(out: Path) -> Workspace:
     """The workspace at ``out``: a folder that is missing, empty or a workspace already."""
+    from reefcli.io.files import check_parents
+
     ws = Workspace(out)
+    check_parents(out)
     if out.exists() and not out.is_dir():
         raise ReefError(f"--out: {out} exists and is not a folder")
     if out.is_dir() and any(p.name != ".reefcli.lock" for p in out.iterdir()) \

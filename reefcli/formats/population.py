@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
+from reefcli.errors import ReefError
 from reefcli.io.npz import write_npz
 
 _DTYPES = {
@@ -104,8 +105,23 @@ class PopulationFile:
 
 
 def read_population(path: Path) -> PopulationFile:
+    import re
+
     from reefcli.io.npz import damaged_as
 
     with damaged_as(path, "simulate"), np.load(path, allow_pickle=False) as data:
         pop = Population.from_arrays(**{k: data[k] for k in Population.empty().arrays()})
-        return PopulationFile(pop, [str(s) for s in data["species_ids"]], data["z"])
+        read = PopulationFile(pop, [str(s) for s in data["species_ids"]], data["z"])
+    # A hand-edited or foreign file: ids that could name a path, values no simulation makes.
+    problem = next((f"species id {s!r}" for s in read.species_ids
+                    if not re.fullmatch(r"[a-z][a-z0-9_]*", s)), None)
+    if problem is None and len(pop.radius):
+        if not (np.all(np.isfinite(pop.radius)) and np.all(pop.radius > 0)
+                and np.all(np.isfinite(pop.x)) and np.all(np.isfinite(pop.y))):
+            problem = "a radius or position that is not a finite positive number"
+        elif pop.species.min() < 0 or pop.species.max() >= len(read.species_ids):
+            problem = "a species index outside its species list"
+    if problem:
+        raise ReefError(f"{path}: damaged or not a reefcli file ({problem}); re-run "
+                        f"`reefcli simulate`")
+    return read

@@ -24,7 +24,6 @@ from functools import lru_cache
 import manifold3d
 import numpy as np
 
-from reefcli import strict
 from reefcli.geometry.frames import as_frame
 from reefcli.geometry.kernels import OK
 from reefcli.geometry.mesh_kernels import loft_vertices
@@ -157,8 +156,9 @@ def loft(rows: np.ndarray, u: np.ndarray, start: Cap, end: Cap, frame=None,
         merge_to_vert=merge_to, face_id=face_id))
     if status != manifold3d.Error.NoError or solid.is_empty():
         raise GeometryError(f"{name}: not a closed solid ({status.name})")
-    if strict.enabled:
-        strict.check(solid.volume() > 0, f"{name}: inside-out (volume {solid.volume()})")
+    if not solid.volume() > 0:  # a profile that runs the wrong way round: a grammar's error
+        raise GeometryError(f"{name}: inside-out (volume {solid.volume():.3g}); its profile "
+                            f"must run the other way round")
     return solid
 
 

@@ -20,6 +20,9 @@ from reefcli.grammar.operations import OPERATIONS
 from reefcli.grammar.parser import is_turtle, parse, suggest
 
 DEFAULT_BUDGET = {"depth": 16, "elements": 20000, "triangles": 2000}
+# The most a grammar may raise its budgets to: an individual is a base mesh of thousands of
+# triangles, not millions (the GPU adds the detail).
+BUDGET_LIMITS = {"depth": 64, "elements": 1_000_000, "triangles": 200_000}
 INDIVIDUAL = ("radius", "vigor", "age", "seed")
 PUSH, POP = "[", "]"
 
@@ -149,12 +152,20 @@ class Grammar:
 
     def budgets(self, scope: dict) -> dict:
         out = dict(DEFAULT_BUDGET)
-        out.update({k: int(v(scope)) for k, v in self.budget.items()})
+        for key, value in self.budget.items():
+            got = value(scope)
+            if (isinstance(got, bool) or not isinstance(got, int | float)
+                    or not 0 < got <= BUDGET_LIMITS[key]):
+                raise self._error(self.program.budget_pos[key],
+                                  f"budget {key} must be a number in 1..{BUDGET_LIMITS[key]:,}"
+                                  f" (got {got!r:.60})")
+            out[key] = int(got)
         return out
 
     def expand(self, scope: dict) -> list:
         """The final word: Modules of operations and PUSH/POP markers."""
         budget = self.budgets(scope)
+        scope = {**scope, "__elements__": budget["elements"]}
         word = self._instantiate(self.axiom, scope)
         for depth in range(budget["depth"] + 1):
             pending = next((t for t in word if isinstance(t, Module) and t.symbol in self.rules),
@@ -215,13 +226,21 @@ class Grammar:
             elif kind == "repeat":
                 _k, var, count, inner, pos = item
                 n = count(scope)
-                if not float(n).is_integer() or n < 0:
+                if (isinstance(n, bool) or not isinstance(n, int | float)
+                        or not float(n).is_integer() or n < 0):
                     raise self._error(pos, f"repeat count must be a whole number >= 0 "
-                                           f"(got {n!r})")
+                                           f"(got {n!r:.60})")
+                limit = scope.get("__elements__", DEFAULT_BUDGET["elements"])
+                if n > limit:
+                    raise self._error(pos, f"repeat count {n:g} exceeds the element budget "
+                                           f"of {limit} elements")
                 for i in range(int(n)):
                     local = dict(scope)
                     local[var] = i
                     out.extend(self._instantiate(inner, local))
+                    if len(out) > limit:
+                        raise self._error(pos, f"expansion exceeds the element budget of "
+                                               f"{limit} elements")
             else:
                 cc = item[1]
                 args = {n: value if f is None else f(scope) for n, f, value in cc.args}

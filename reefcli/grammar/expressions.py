@@ -16,9 +16,40 @@ from reefcli.grammar.errors import located
 Scope = dict
 Compiled = Callable[[Scope], object]
 
-_BINARY = {"+": operator.add, "-": operator.sub, "*": operator.mul, "/": operator.truediv,
-           "%": operator.mod, "**": operator.pow, "<": operator.lt, "<=": operator.le,
-           ">": operator.gt, ">=": operator.ge, "==": operator.eq, "!=": operator.ne}
+LARGEST = 1e12  # |value| of any number an expression computes: no shape needs more
+
+
+def _ranged(fn):
+    """An arithmetic operator whose result must be a finite number within LARGEST: an
+    expression that overflows, or gives NaN, is an error where it is written."""
+
+    def apply(a, b):
+        if not (isinstance(a, int | float) and isinstance(b, int | float)):
+            # "ab" * 10**9 would build a gigabyte of text
+            raise TypeError(f"expected numbers (got {a!r:.40} and {b!r:.40})")
+        value = fn(a, b)
+        if type(value) in (int, float) and not -LARGEST <= value <= LARGEST:
+            raise OverflowError(f"result {value:.3g} is out of range (|x| <= {LARGEST:g})")
+        return value
+
+    return apply
+
+
+def _power(a, b):
+    # 9**9**9 is an exact integer of 370 million digits: refuse it before Python computes it
+    if (isinstance(a, int | float) and isinstance(b, int | float) and abs(a) > 1
+            and b * math.log10(abs(a)) > math.log10(LARGEST)):
+        raise OverflowError(f"{a:g} ** {b:g} is out of range (|x| <= {LARGEST:g})")
+    if a < 0 and not float(b).is_integer():
+        raise ValueError(f"a negative number to a fractional power ({a:g} ** {b:g})")
+    return a ** b
+
+
+_BINARY = {"+": _ranged(operator.add), "-": _ranged(operator.sub),
+           "*": _ranged(operator.mul), "/": _ranged(operator.truediv),
+           "%": _ranged(operator.mod), "**": _ranged(_power), "<": operator.lt,
+           "<=": operator.le, ">": operator.gt, ">=": operator.ge, "==": operator.eq,
+           "!=": operator.ne}
 
 
 def _rng(scope):
@@ -84,9 +115,17 @@ class Compiler:
             inner = self.compile(expr.operand)
             if is_constant(inner) and isinstance(inner.value, int | float):
                 return constant(-inner.value if expr.op == "neg" else not inner.value)
-            if expr.op == "neg":
-                return lambda s: -inner(s)
-            return lambda s: not inner(s)
+            if expr.op != "neg":
+                return lambda s: not inner(s)
+            pos = expr.pos
+
+            def negate(s):
+                value = inner(s)
+                if isinstance(value, bool) or not isinstance(value, int | float):
+                    raise self.error(pos, f"cannot negate {value!r:.40}: expected a number")
+                return -value
+
+            return negate
         if isinstance(expr, ast.BinOp):
             return self._binary(expr)
         if isinstance(expr, ast.Func):

@@ -13,6 +13,25 @@ from reefcli.grammar import ast
 from reefcli.grammar.errors import GrammarError, located
 
 _TURTLE = {"+", "-", "&", "^", "\\", "/"}
+MAX_NESTING = 100  # levels of the syntax tree: "1+1+...+1" of thousands of terms is no shape
+MAX_SOURCE = 256 * 1024  # characters of a grammar file
+MAX_EXPRESSION = 1000  # characters of one expression in a species file
+
+
+def _check_nesting(path: str, source: str, tree) -> None:
+    """Refuse a syntax tree deeper than MAX_NESTING before anything recurses over it (the
+    tree is walked with a stack of its own)."""
+    from lark import Tree
+
+    stack = [(tree, 1)]
+    while stack:
+        node, depth = stack.pop()
+        if depth > MAX_NESTING:
+            meta = node.meta
+            raise located(path, source, getattr(meta, "line", 1), getattr(meta, "column", 1),
+                          f"nested more than {MAX_NESTING} levels deep (operators and "
+                          f"brackets); split it into parameters")
+        stack += [(c, depth + 1) for c in node.children if isinstance(c, Tree)]
 
 
 @functools.cache
@@ -148,10 +167,14 @@ def _readable(terminal: str) -> str:
 
 def parse(source: str, path: str = "<grammar>") -> ast.Program:
     """Parse grammar text; syntax errors become GrammarError with path:line:column."""
+    if len(source) > MAX_SOURCE:
+        raise GrammarError(f"{path}: {len(source):,} characters; a grammar file has at most "
+                           f"{MAX_SOURCE:,}")
     try:
         tree = _lark().parse(source, start="start")
     except UnexpectedInput as exc:
         raise _syntax_error(path, source, exc) from None
+    _check_nesting(path, source, tree)
     items = _Build().transform(tree)
     (_, name, _hpos), *statements = items
     program = ast.Program(name=name, path=path, source=source)
@@ -180,10 +203,14 @@ def parse(source: str, path: str = "<grammar>") -> ast.Program:
 
 def parse_expression(source: str, path: str) -> ast.Expr:
     """One expression (a species file may give a shape parameter as one, e.g. a draw)."""
+    if len(source) > MAX_EXPRESSION:
+        raise GrammarError(f"{path}: an expression of {len(source):,} characters; expected at "
+                           f"most {MAX_EXPRESSION:,}")
     try:
         tree = _lark().parse(source, start="expr")
     except UnexpectedInput as exc:
         raise _syntax_error(path, source, exc) from None
+    _check_nesting(path, source, tree)
     return _Build().transform(tree)
 
 

@@ -17,10 +17,17 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from reefcli.geometry import frames, kernels, primitives
-from reefcli.grammar.errors import located
+from reefcli.grammar.errors import GrammarError, located
 from reefcli.grammar.expand import POP, PUSH, Module
 
 MIN_RADIUS = 1e-3  # m; thinner tubes make needle triangles the checks reject
+LARGEST_ARGUMENT = 1e6  # any length, angle or count an operation takes
+# Resolution and count arguments: the GPU rounds base meshes (PN-AEN), so a few dozen
+# segments is already smooth; scatter and ring place at most this many tips per call.
+TEXT_ARGUMENTS = {"part", "kind"}
+LIST_ARGUMENTS = {"xs", "ys", "radii", "heights"}  # profiles
+COUNT_LIMITS = {"segments": (3, 128), "rings": (1, 64), "steps": (1, 512),
+                "count": (0, 10_000), "controls": (2, 64), ("controls", "count"): (2, 64)}
 
 
 @dataclass
@@ -90,7 +97,10 @@ class Turtle:
         if len(b.points) >= 2:
             pts = np.array(b.points)
             radii = np.maximum(np.array(b.radii), MIN_RADIUS)
-            self.build.parts.append(primitives.tube(pts, radii, segments=self.segments))
+            try:
+                self.build.parts.append(primitives.tube(pts, radii, segments=self.segments))
+            except ValueError as exc:  # zero-length segments, NaN: values the grammar made
+                raise self.error(f"the branch ending here: {exc}") from None
             if b.controls:
                 self.build.chains.append((_along(pts, b.controls), "branch", -1))
         elif b.controls and self.last_axis is not None:
@@ -119,6 +129,36 @@ class Turtle:
         return frames.apply(frame, p), normal / np.linalg.norm(normal, axis=-1, keepdims=True)
 
     # -- running a word ---------------------------------------------------------------------
+    def _check(self, module: Module) -> None:
+        """Arguments are numbers in range before an operation builds anything: a tube of a
+        million segments, or a NaN length, is the grammar's (or species file's) error."""
+        for name, value in module.args.items():
+            if value is None or isinstance(value, bool):
+                continue  # defaults left out, and flags
+            if isinstance(value, str) and name in TEXT_ARGUMENTS:
+                continue  # labels and tip kinds: the operation checks those
+            if isinstance(value, list | tuple) and name in LIST_ARGUMENTS:
+                values = value
+            else:
+                values = [value]
+            for item in values:
+                self._check_number(module, name, item)
+
+    def _check_number(self, module: Module, name: str, value) -> None:
+        if (isinstance(value, bool) or not isinstance(value, int | float | np.number)
+                or not math.isfinite(value)):
+            raise self.error(f"{module.symbol}(): {name} must be a finite number "
+                             f"(got {value!r:.60})")
+        if abs(value) > LARGEST_ARGUMENT:
+            raise self.error(f"{module.symbol}(): {name} = {value:g} is out of range "
+                             f"(|x| <= {LARGEST_ARGUMENT:g})")
+        limits = COUNT_LIMITS.get((module.symbol, name)) or COUNT_LIMITS.get(name)
+        if limits is not None:
+            lo, hi = limits
+            if not float(value).is_integer() or not lo <= value <= hi:
+                raise self.error(f"{module.symbol}(): {name} must be a whole number in "
+                                 f"{lo}..{hi} (got {value:g})")
+
     def run(self, word: list) -> Build:
         from reefcli.grammar.operations import OPERATIONS
 
@@ -131,7 +171,14 @@ class Turtle:
                 self.frame, self.width, self.branch, self.last_axis = self.stack.pop()
             else:
                 self.module = token
-                OPERATIONS[token.symbol].run(self, token.args, token.label)
+                self._check(token)
+                try:
+                    OPERATIONS[token.symbol].run(self, token.args, token.label)
+                except GrammarError:
+                    raise
+                except (TypeError, ValueError, OverflowError, ZeroDivisionError) as exc:
+                    # a value of the wrong kind or size that the checks above let through
+                    raise self.error(f"{token.symbol}(): {exc}") from None
         self.close_branch()
         return self.build
 

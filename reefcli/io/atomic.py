@@ -16,7 +16,10 @@ def atomic_path(target: str | os.PathLike) -> Iterator[Path]:
     The temporary name keeps the target's suffix because some writers (USD, EXR) pick the
     format from it.
     """
+    from reefcli.io.files import check_parents
+
     target = Path(target)
+    check_parents(target)
     target.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{target.stem}.", suffix=f".tmp{target.suffix}",
                                dir=target.parent)

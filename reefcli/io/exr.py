@@ -19,6 +19,8 @@ from reefcli.errors import ReefError
 from reefcli.io.atomic import atomic_path
 
 EXR_MAGIC = b"\x76\x2f\x31\x01"
+MAX_SIDE = 16384  # pixels; a depth map at 0.5 m this wide is 8 km across
+MAX_BYTES = 4 * 2**30  # the image's channels as float32, once read
 DEPTH_CHANNELS = ("depth", "Z", "Y", "R")
 PIXEL_SIZE_ATTR = "reef:pixelSize"
 UV_REPEAT_ATTR = "reef:uvRepeat"  # skin maps: "ru rv", the shader samples at (u*ru, v*rv)
@@ -66,9 +68,10 @@ def read_exr(path: str | os.PathLike, header_only: bool = False) -> ExrImage:
     are not read and ``channels`` is empty: for a file whose header attributes are wanted."""
     import OpenEXR
 
+    from reefcli.io.files import regular_file
+
     path = Path(path)
-    if not path.is_file():
-        raise ReefError(f"{path}: no such file")
+    regular_file(path)
     with open(path, "rb") as fh:
         magic = fh.read(4)
     if len(magic) == 0:
@@ -77,6 +80,10 @@ def read_exr(path: str | os.PathLike, header_only: bool = False) -> ExrImage:
         raise ReefError(f"{path}: not an OpenEXR file (bad magic number); expected a .exr image")
     try:
         with _silence_library_output():
+            if not header_only:  # the declared size first: a 2 MB file can declare 8 GB
+                probe = OpenEXR.File(str(path), header_only=True)
+                if probe.parts:
+                    _check_declared_size(path, dict(probe.parts[0].header))
             exr = OpenEXR.File(str(path), separate_channels=True, header_only=header_only)
             parts = exr.parts
             if not parts:
@@ -96,6 +103,20 @@ def read_exr(path: str | os.PathLike, header_only: bool = False) -> ExrImage:
     if first.size == 0:
         raise ReefError(f"{path}: OpenEXR image is empty (0 pixels)")
     return ExrImage(path, header, channels)
+
+
+def _check_declared_size(path: Path, header: dict) -> None:
+    (x0, y0), (x1, y1) = (np.asarray(c, dtype=np.int64) for c in header["dataWindow"])
+    width, height = int(x1 - x0 + 1), int(y1 - y0 + 1)
+    channels = max(1, len(header.get("channels", ())))
+    if width <= 0 or height <= 0:
+        raise ReefError(f"{path}: OpenEXR image is empty ({width} x {height} pixels)")
+    need = width * height * channels * 4
+    if width > MAX_SIDE or height > MAX_SIDE or need > MAX_BYTES:
+        raise ReefError(f"{path}: an image of {width:,} x {height:,} pixels in {channels} "
+                        f"channel(s), about {need / 2**30:,.1f} GiB once read; reefcli reads "
+                        f"at most {MAX_SIDE:,} pixels a side and {MAX_BYTES / 2**30:g} GiB "
+                        f"(downsample or split the map)")
 
 
 def pick_channel(image: ExrImage, channel: str | None, preferred=DEPTH_CHANNELS) -> str:

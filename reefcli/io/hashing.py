@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import os
 from pathlib import Path
 
 
@@ -13,6 +14,33 @@ def sha256_file(path: str | Path) -> str:
         for chunk in iter(lambda: fh.read(1 << 20), b""):
             digest.update(chunk)
     return digest.hexdigest()
+
+
+# file version -> its sha256, for this process (sha256_cached). A version is the file's
+# device, inode, size and modification and change times in nanoseconds: an edit in place
+# changes the times, an atomic write renames a new inode into place, and no user command can
+# set a change time back, so a stale hit would need a same-size rewrite in the same clock tick.
+_KNOWN: dict[tuple[int, ...], str] = {}
+_KNOWN_MAX = 100_000  # versions remembered before the table starts over (bounds its memory)
+
+
+def sha256_cached(path: str | Path) -> str:
+    """``sha256_file``, read once per version of a file in this process: a command (or a
+    build running many) that checks the same upstream files several times hashes them once."""
+    stamp = _version(path)
+    digest = _KNOWN.get(stamp)
+    if digest is None:
+        digest = sha256_file(path)
+        if _version(path) == stamp:  # not remembered if it changed while being read
+            if len(_KNOWN) >= _KNOWN_MAX:
+                _KNOWN.clear()
+            _KNOWN[stamp] = digest
+    return digest
+
+
+def _version(path: str | Path) -> tuple[int, ...]:
+    st = os.stat(path)
+    return st.st_dev, st.st_ino, st.st_size, st.st_mtime_ns, st.st_ctime_ns
 
 
 def sha256_bytes(data: bytes) -> str:

@@ -6,6 +6,7 @@ Files are data: parsed with ``yaml.safe_load`` semantics (SafeLoader), never exe
 from __future__ import annotations
 
 import difflib
+import re
 import typing
 from pathlib import Path
 from typing import Any, TypeVar
@@ -94,8 +95,14 @@ def describe_error(err: dict, model: type[BaseModel]) -> str:
                 else f"unknown key (expected one of {', '.join(allowed)})")
     elif kind == "missing":
         text = "required field is missing"
-    elif kind in ("float_parsing", "float_type", "int_parsing", "int_type", "int_from_float"):
+    elif kind in ("float_parsing", "float_type"):
         text = f"expected a number (got {got!r})"
+    elif kind in ("int_parsing", "int_type", "int_from_float"):
+        text = f"expected a whole number (got {got!r})"
+    elif kind == "finite_number":
+        text = f"expected a finite number (got {got!r})"
+    elif kind == "bool_type":
+        text = f"expected true or false (got {got!r})"
     elif kind in ("string_type",):
         text = f"expected text (got {got!r})"
     elif kind in ("dict_type", "model_type", "model_attributes_type"):
@@ -110,7 +117,17 @@ def describe_error(err: dict, model: type[BaseModel]) -> str:
     return f"{field}: {text}"
 
 
-_SafeLoader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+class _SafeLoader(getattr(yaml, "CSafeLoader", yaml.SafeLoader)):
+    """The safe loader (libyaml's where PyYAML has it), reading ``1e-3`` as a number as YAML
+    1.2 does (1.1 wants ``1.0e-3`` and would hand the model the text)."""
+
+
+_SafeLoader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(r"^[-+]?(?:[0-9][0-9_]*(?:\.[0-9_]*)?|\.[0-9_]+)[eE][-+]?[0-9]+$"),
+    list("-+0123456789."))
+
+MAX_DIGITS = 30  # an integer longer than this is no setting (and Python refuses 4300 digits)
 
 
 MAX_BYTES = 4 * 2**20  # a species or site file is a page of settings, not data
@@ -121,22 +138,9 @@ MAX_NODES = 100_000  # values once every alias is expanded
 def read_regular_text(path: Path, max_bytes: int = MAX_BYTES) -> str:
     """A regular file's text: a directory, device or FIFO is named as such, and a file over
     ``max_bytes`` is refused before it is read."""
-    import stat
+    from reefcli.io.files import regular_file
 
-    try:
-        mode = path.stat().st_mode
-    except FileNotFoundError:
-        raise ReefError(f"{path}: no such file") from None
-    except OSError as exc:
-        raise ReefError(f"{path}: cannot read ({exc})") from None
-    if not stat.S_ISREG(mode):
-        kind = ("a folder" if stat.S_ISDIR(mode) else "a FIFO" if stat.S_ISFIFO(mode)
-                else "a device" if stat.S_ISCHR(mode) or stat.S_ISBLK(mode) else "not a file")
-        raise ReefError(f"{path}: is {kind}; expected a regular file")
-    size = path.stat().st_size
-    if size > max_bytes:
-        raise ReefError(f"{path}: {size / 2**20:.1f} MB; expected a file of at most "
-                        f"{max_bytes / 2**20:.0f} MB")
+    regular_file(path, max_bytes)
     try:
         return path.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as exc:
@@ -162,11 +166,15 @@ def check_tree(path: Path, root: yaml.Node | None) -> None:
             total = 1 + sum(expanded[id(c)] for c in children)
             if total > MAX_NODES:
                 raise ReefError(f"{path}:{node.start_mark.line + 1}: expands to more than "
-                                f"{MAX_NODES:,} values (YAML aliases repeat what they name)")
+                                f"{MAX_NODES:,} values (each alias counts what it repeats)")
             expanded[id(node)] = total
             continue
         if id(node) in expanded:
             continue
+        if (isinstance(node, yaml.ScalarNode) and node.tag == "tag:yaml.org,2002:int"
+                and len(node.value) > MAX_DIGITS):
+            raise ReefError(f"{path}:{node.start_mark.line + 1}: a number of "
+                            f"{len(node.value):,} digits; expected at most {MAX_DIGITS}")
         if isinstance(node, yaml.MappingNode):
             seen: dict[str, int] = {}
             for key, _value in node.value:
@@ -179,6 +187,24 @@ def check_tree(path: Path, root: yaml.Node | None) -> None:
         stack += [(c, depth + 1, False) for c in children if id(c) not in expanded]
 
 
+def _count_events(path: Path, text: str) -> None:
+    """A first pass over the parser's events alone (libyaml, no Python per value), so a
+    file of millions of values is refused in a fraction of a second, not after a minute of
+    building nodes."""
+    events = _SafeLoader(text)
+    try:
+        count = 0
+        while events.check_event():
+            event = events.get_event()
+            count += 1
+            if count > 2 * MAX_NODES:
+                raise ReefError(f"{path}:{event.start_mark.line + 1}: more than "
+                                f"{MAX_NODES:,} values; a species or site file holds "
+                                f"settings, not data")
+    finally:
+        events.dispose()
+
+
 def load_yaml_mapping(path: Path) -> tuple[dict, yaml.Node | None]:
     """Parse a YAML file into a mapping and its node tree (for line numbers)."""
     text = read_regular_text(Path(path))
@@ -186,6 +212,7 @@ def load_yaml_mapping(path: Path) -> tuple[dict, yaml.Node | None]:
     # by the safe constructor, so line numbers and values come from the same reading.
     loader = _SafeLoader(text)
     try:
+        _count_events(path, text)
         root = loader.get_single_node()
         check_tree(path, root)
         data = loader.construct_document(root) if root is not None else None

@@ -43,6 +43,9 @@ def run(args: PackageArgs, report: Reporter) -> Result:
     if args.detail not in DETAILS:
         raise ReefError(f"--detail {args.detail!r}: expected one of {', '.join(DETAILS)}")
     target = Path(args.out or args.usdz).absolute()  # "." names a folder too
+    from reefcli.io.files import check_parents
+
+    check_parents(target)
     if args.usdz is not None and target.suffix != ".usdz":
         raise ReefError(f"--usdz {target}: the file name must end in .usdz")
     if args.out is not None:
@@ -180,8 +183,12 @@ def is_package(folder: Path) -> bool:
 
 
 def _replace_dir(new: Path, target: Path) -> None:
-    """Rename ``new`` onto ``target``; an old package goes aside first and is then removed."""
+    """Rename ``new`` onto ``target``: swapped with an old package in one step where the
+    system can (then the old one removed), else the old one moved aside first."""
     os.chmod(new, 0o777 & ~_umask())  # mkdtemp makes 0700; a package is shared like any folder
+    if target.is_dir() and not target.is_symlink() and _exchange(new, target):
+        shutil.rmtree(new)  # the old package, now under the temporary name
+        return
     old = None
     if target.exists():
         old = target.with_name(f".{target.name}.old.{os.getpid()}")
@@ -194,6 +201,20 @@ def _replace_dir(new: Path, target: Path) -> None:
         raise
     if old is not None:
         shutil.rmtree(old)
+
+
+def _exchange(a: Path, b: Path) -> bool:
+    """Swap two folders in one step (Linux renameat2 RENAME_EXCHANGE), so that a run killed
+    at any instant leaves the old package or the new one in place, never none. False where
+    the system has no such call (the caller then renames twice)."""
+    import ctypes
+
+    try:
+        renameat2 = ctypes.CDLL(None, use_errno=True).renameat2
+    except (OSError, AttributeError):
+        return False
+    at_fdcwd, rename_exchange = -100, 2
+    return renameat2(at_fdcwd, os.fsencode(a), at_fdcwd, os.fsencode(b), rename_exchange) == 0
 
 
 def _umask() -> int:

@@ -107,17 +107,21 @@ def _inputs(species_dir, grammars_dir) -> dict:
 def rebuild_worker(work: str, species_dir: str | None, grammars_dir: str | None,
                    simulate: bool) -> dict:
     """In the worker process: the build up to bake (refusing to simulate unless
-    ``simulate``). Returns what it redid, or {"error": message}."""
+    ``simulate``), holding the workspace's lock as `reefcli build` does: while another
+    command writes there it stops at once with that command's name. Returns what it redid,
+    or {"error": message}."""
     from reefcli.builder.recorded import recorded_args, simulation_stale
     from reefcli.builder.run import run
+    from reefcli.formats.lock import workspace_lock
     from reefcli.report import Reporter
 
     try:
-        args = recorded_args(Path(work), until="bake", views=False,
-                             **_inputs(species_dir, grammars_dir))
-        if not simulate and simulation_stale(args):
-            return {"error": "this edit needs a new simulation (press R to run it)"}
-        data = run(args, Reporter(quiet=True)).data
+        with workspace_lock(Path(work)):
+            args = recorded_args(Path(work), until="bake", views=False,
+                                 **_inputs(species_dir, grammars_dir))
+            if not simulate and simulation_stale(args):
+                return {"error": "this edit needs a new simulation (press R to run it)"}
+            data = run(args, Reporter(quiet=True)).data
     except ReefError as exc:
         return {"error": str(exc)}
     return {"stages": {name: s for name, s in data["stages"].items() if s["ran"]},

@@ -76,13 +76,12 @@ def resolve_camera(args: RenderArgs, reef, width: int, height: int, far: float):
 
     if args.view and args.camera:
         raise ReefError("give either --view or --camera, not both")
-    views = ensure_views(args.work, reef)
     if args.camera:
-        return "camera", camera_from_view(parse_camera(args.camera), width, height, far)
+        camera = parse_camera(args.camera)  # checked before views.json is touched
+        ensure_views(args.work, reef)
+        return "camera", camera_from_view(camera, width, height, far)
     name = args.view or "seabed-1"
-    if name not in views:
-        raise ReefError(f"--view {name!r}: no such view in {args.work / 'views.json'} (it has "
-                        f"{', '.join(sorted(views))})")
+    views = ensure_views(args.work, reef, require=name)
     return name, camera_from_view(views[name], width, height, far)
 
 
@@ -93,6 +92,9 @@ def check(args: RenderArgs) -> None:
         raise ReefError(f"--frames {args.frames}: expected 1 to {MAX_FRAMES:,}")
     if not (math.isfinite(args.fps) and args.fps > 0):
         raise ReefError(f"--fps {args.fps}: expected frames per second > 0")
+    from reefcli.io.files import check_parents
+
+    check_parents(args.out)
     if Path(args.out).suffix.lower() not in (".png", ".gif"):
         raise ReefError(f"--out {args.out}: expected a .png file (frames: numbered PNGs "
                         f"beside it) or a .gif (an animated GIF of the frames)")

@@ -50,11 +50,12 @@ def camera_from_view(view: dict, width: int, height: int, far: float = 2000.0) -
                   float(view["pitch"]), float(view.get("fov", 60.0)), width, height, far=far)
 
 
-def ensure_views(work: Path, reef) -> dict[str, dict]:
+def ensure_views(work: Path, reef, require: str | None = None) -> dict[str, dict]:
     """The workspace's views with the paper's four filled in (and written back when any was
     missing). Views chosen here are marked ``"auto": true`` with the population they were
     chosen for; after a new simulation they are chosen again, while views a user wrote or
-    edited (no ``auto``) stay as they are."""
+    edited (no ``auto``) stay as they are. A ``require``d view that is not among them is an
+    error before anything is written."""
     views = read_views(work)
     population = _population_sha(work)
     stored = stored_population(work)
@@ -65,7 +66,11 @@ def ensure_views(work: Path, reef) -> dict[str, dict]:
         chosen = default_views(reef)
         for name in missing:
             views[name] = {**chosen[name], "auto": True}
-        write_views(work, population, views)
+        if require is None or require in views:
+            write_views(work, population, views)
+    if require is not None and require not in views:
+        raise ReefError(f"--view {require!r}: no such view in {Path(work) / 'views.json'} "
+                        f"(it has {', '.join(sorted(views))})")
     return views
 
 

@@ -175,6 +175,19 @@ def check_cells(dm, path) -> None:
         f"or a coarser --pixel-size")
 
 
+def check_start(count: int, source: str, max_individuals: int | None, dm) -> None:
+    """Refuse a start population over the limit before the pilot run allocates it."""
+    limit = limit_for(dm, max_individuals)
+    if count <= limit:
+        return
+    need = memory_bytes(dm.depth.size, count)
+    what = ("--max-individuals" if max_individuals is not None
+            else "what fits in half of this machine's memory")
+    raise ReefError(f"{source}: {count:,} individuals to start from would need about "
+                    f"{need / 2**30:,.1f} GiB; the limit is {limit:,} ({what}). Start from "
+                    f"fewer, or raise --max-individuals if the machine has the memory")
+
+
 def check_capacity(estimate: Estimate, max_individuals: int | None, dm) -> None:
     """Refuse a run whose peak population is over the limit, saying what to do instead."""
     limit = limit_for(dm, max_individuals)

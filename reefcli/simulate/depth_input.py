@@ -73,6 +73,9 @@ def read_depth(path: Path, channel: str | None, site_pixel: float | None,
     raw = image.channels[name]
     if raw.ndim != 2:
         raise ReefError(f"{path}: channel {name!r} is not a single channel image")
+    if raw.dtype.kind != "f":
+        raise ReefError(f"{path}: channel {name!r} holds {raw.dtype} integers; expected a "
+                        f"HALF or FLOAT channel of depths in metres")
     depth = wet_depth(raw)
     if not np.isfinite(depth).any():
         raise ReefError(f"{path}: channel {name!r} is all dry (no finite depth > 0); "

@@ -14,14 +14,20 @@ from reefcli.errors import ReefError
 
 INITIAL_REQUIRED = ("x", "y", "species")
 INITIAL_OPTIONAL = ("radius", "age")
+MAX_BYTES = 256 * 2**20  # some 6 million rows
+# Coordinates within 10,000 km, radii within the species schema's bound, ages in steps that
+# an int32 holds with room for the run's own steps.
+LIMITS = {"x": 1e7, "y": 1e7, "radius": 100.0, "age": 1_000_000}
 
 
 def initial_rows(path: Path) -> int:
     """How many individuals an initial CSV holds (its non-empty lines after the header)."""
+    from reefcli.io.yamlfile import read_regular_text
+
     try:
-        lines = Path(path).read_text(encoding="utf-8").splitlines()
-    except (OSError, UnicodeDecodeError):
-        return 0  # read_initial reports the problem
+        lines = read_regular_text(Path(path), MAX_BYTES).splitlines()
+    except ReefError as exc:  # a FIFO would block here, a device never end
+        raise ReefError(f"--initial: {exc}") from None
     return max(0, sum(1 for line in lines[1:] if line.strip()))
 
 
@@ -29,12 +35,12 @@ def read_initial(path: Path, species_ids: list[str]) -> dict[str, np.ndarray]:
     """An initial population CSV: header with x, y, species (metres, species ids), and
     optionally radius (m) and age (steps). Errors name the file and line."""
     index = {s: k for k, s in enumerate(species_ids)}
+    from reefcli.io.yamlfile import read_regular_text
+
     try:
-        text = Path(path).read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise ReefError(f"--initial: {path}: no such file") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ReefError(f"--initial: {path}: cannot read ({exc})") from None
+        text = read_regular_text(Path(path), MAX_BYTES)
+    except ReefError as exc:
+        raise ReefError(f"--initial: {exc}") from None
     reader = csv.reader(io.StringIO(text))
     header = next(reader, None)
     if header is None:
@@ -76,6 +82,9 @@ def read_initial(path: Path, species_ids: list[str]) -> dict[str, np.ndarray]:
                 raise ReefError(f"{path}:{line_no}: {name}: must be "
                                 f"{'> 0' if name == 'radius' else '>= 0'} and finite "
                                 f"(got {cell!r})")
+            if abs(value) > LIMITS[name]:
+                raise ReefError(f"{path}:{line_no}: {name}: must be at most "
+                                f"{LIMITS[name]:,g} (got {cell!r})")
             cols[name].append(value)
     if not cols["x"]:
         raise ReefError(f"{path}: no individuals (only a header)")

@@ -7,6 +7,7 @@ import time
 import numpy as np
 
 from reefcli.ecology.environment import compute_environment, depth_profile
+from reefcli.formats.lock import begin_workspace
 from reefcli.formats.manifest import Workspace, check_out_dir, file_record, now_iso
 from reefcli.formats.root_layer import write_root_layer
 from reefcli.io import atomic
@@ -15,6 +16,7 @@ from reefcli.simulate.args import SimulateArgs, fingerprint
 from reefcli.simulate.capacity import (
     check_capacity,
     check_cells,
+    check_start,
     estimate_population,
     limit_for,
 )
@@ -55,9 +57,10 @@ def run(args: SimulateArgs, report: Reporter) -> Result:
     timings["environment_s"] = time.perf_counter() - t
 
     t = time.perf_counter()
-    estimate = estimate_population(env, species, site, args.seed, args.steps,
-                                   args.count if args.initial is None
-                                   else initial_rows(args.initial),
+    start = args.count if args.initial is None else initial_rows(args.initial)
+    check_start(start, "--count" if args.initial is None else f"--initial {args.initial}",
+                args.max_individuals, dm)
+    estimate = estimate_population(env, species, site, args.seed, args.steps, start,
                                    limit_for(dm, args.max_individuals))
     check_capacity(estimate, args.max_individuals, dm)
     timings["estimate_s"] = time.perf_counter() - t
@@ -84,7 +87,7 @@ def run(args: SimulateArgs, report: Reporter) -> Result:
     pop = sim.population.sorted_by_id()
     z = seabed_z(env.depth, pixel_size, pop.x, pop.y)
     ids = sim.table.ids
-    ws.root.mkdir(parents=True, exist_ok=True)
+    begin_workspace(ws.root)  # the folder, its lock and a manifest before the first file
     outputs = {"layer": "layers/simulate.usdc", "population_csv": POPULATION_CSV,
                "population_npz": POPULATION_NPZ, "environment": ENVIRONMENT_EXR,
                "species": [], "site": "inputs/site.yaml"}

@@ -10,60 +10,73 @@ from __future__ import annotations
 import re
 from typing import Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+from pydantic import Field, field_validator, model_validator
 
 from reefcli.errors import ReefError
+from reefcli.io.fields import StrictModel
 
 _SLUG = re.compile(r"^[a-z][a-z0-9_]*$")
 
 
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+class _Strict(StrictModel):
+    """Unknown keys, wrong types and numbers out of range are errors (io.fields)."""
 
 
 class Ecology(_Strict):
     """How the species lives: where it can, how fast it grows, how it dies and spreads."""
 
-    depth_min_m: float = Field(ge=0, description="Shallowest depth it lives at, m.")
-    depth_max_m: float = Field(gt=0, description="Deepest depth it lives at, m.")
-    depth_preferred_m: float = Field(gt=0, description="Depth of best growth, m.")
+    depth_min_m: float = Field(ge=0, le=11000, description="Shallowest depth it lives at, m.")
+    depth_max_m: float = Field(gt=0, le=11000, description="Deepest depth it lives at, m.")
+    depth_preferred_m: float = Field(gt=0, le=11000, description="Depth of best growth, m.")
     depth_tolerance_m: float = Field(
-        gt=0, description="Distance from depth_preferred_m at which the depth response falls "
+        gt=0, le=11000,
+        description="Distance from depth_preferred_m at which the depth response falls "
                           "to zero (no net growth); beyond it the colony shrinks, m.")
 
     light_saturation: float = Field(
-        gt=0, description="Saturation irradiance Ik of the P-I curve tanh(I/Ik), PAR.")
+        gt=0, le=10000, description="Saturation irradiance Ik of the P-I curve tanh(I/Ik), PAR.")
     light_compensation: float = Field(
-        ge=0, description="Irradiance where production equals respiration (no net growth), PAR.")
+        ge=0, le=10000,
+        description="Irradiance where production equals respiration (no net growth), PAR.")
     light_inhibition: float | None = Field(
-        None, gt=0, description="Irradiance above which photoinhibition sets in, PAR (optional).")
+        None, gt=0, le=10000,
+        description="Irradiance above which photoinhibition sets in, PAR (optional).")
 
     shear_tolerance_pa: float = Field(
-        gt=0, description="Peak bed shear stress at which growth stops (breakage, "
+        gt=0, le=10000, description="Peak bed shear stress at which growth stops (breakage, "
                           "dislodgement), Pa.")
     shear_exponent: float = Field(
-        2.0, gt=0, description="Shape of the shear response 1 - (tau/tolerance)^exponent.")
+        2.0, gt=0, le=100, description="Shape of the shear response 1 - (tau/tolerance)^exponent.")
 
     growth_rate_m_per_year: float = Field(
-        gt=0, description="Radial extension rate under ideal conditions, m/year.")
-    max_radius_m: float = Field(gt=0, description="Largest radius a colony reaches, m.")
-    recruit_radius_m: float = Field(gt=0, description="Radius of a new recruit, m.")
-    min_radius_m: float = Field(gt=0, description="Below this radius the individual dies, m.")
+        gt=0, le=10, description="Radial extension rate under ideal conditions, m/year.")
+    max_radius_m: float = Field(gt=0, le=100, description="Largest radius a colony reaches, m.")
+    recruit_radius_m: float = Field(gt=0, le=100, description="Radius of a new recruit, m.")
+    min_radius_m: float = Field(
+        gt=0, le=100,
+        description="Below this radius the individual dies, m.")
 
-    lifespan_years: float = Field(gt=0, description="Age at which the individual dies, years.")
+    lifespan_years: float = Field(
+        gt=0, le=100000,
+        description="Age at which the individual dies, years.")
     mortality_per_year: float = Field(
         ge=0, lt=1, description="Background yearly chance of death (storms, disease, predation).")
 
     recruitment_rate_per_year: float = Field(
-        ge=0, description="Recruits a full-size adult produces per year that settle nearby.")
-    maturity_years: float = Field(ge=0, description="Age at which it starts to reproduce, years.")
+        ge=0, le=100000,
+        description="Recruits a full-size adult produces per year that settle nearby.")
+    maturity_years: float = Field(
+        ge=0, le=100000,
+        description="Age at which it starts to reproduce, years.")
     dispersal_m: float = Field(
-        gt=0, description="Mean distance of settlement from the parent (exponential kernel), m.")
+        gt=0, le=100000,
+        description="Mean distance of settlement from the parent (exponential kernel), m.")
     larval_supply_per_ha_year: float = Field(
-        0.0, ge=0, description="Recruits arriving from outside the map per hectare per year.")
+        0.0, ge=0, le=100000,
+        description="Recruits arriving from outside the map per hectare per year.")
 
     competitive_strength: float = Field(
-        1.0, gt=0, description="Multiplier of the competitive score growth x radius "
+        1.0, gt=0, le=1000, description="Multiplier of the competitive score growth x radius "
                                "(overtopping, sweeper tentacles, allelopathy).")
     layer: Literal["benthic", "mobile"] = Field(
         "benthic", description="Individuals compete for space only within their layer: sessile "
@@ -73,10 +86,12 @@ class Ecology(_Strict):
                           "anemone): it settles only within host_distance_m of a living host "
                           "individual and dies when none is left there (optional).")
     host_distance_m: float | None = Field(
-        None, gt=0, description="How far beyond a host individual's edge (its radius) it lives, "
+        None, gt=0, le=100,
+        description="How far beyond a host individual's edge (its radius) it lives, "
                                 "m; required with host.")
     host_capacity: int | None = Field(
-        None, ge=1, description="Most individuals one host individual keeps (an anemonefish "
+        None, ge=1, le=10000,
+        description="Most individuals one host individual keeps (an anemonefish "
                                 "group); later settlers are driven off (optional, with host; "
                                 "no limit when absent).")
 

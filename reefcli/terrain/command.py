@@ -53,7 +53,7 @@ def run(args: TerrainArgs, report: Reporter) -> Result:
     depth = generate(args.preset, args.size, args.pixel_size, args.seed)
     seconds = time.perf_counter() - t
     attrs = {PIXEL_SIZE_ATTR: float(args.pixel_size), "reef:preset": args.preset,
-             "reef:seed": int(args.seed)}
+             "reef:seed": str(args.seed)}  # EXR ints are 32-bit
     write_exr(out, {"depth": np.where(np.isfinite(depth), depth, 0.0)}, attrs)
     result = {"out": str(out), "preset": args.preset, "size": args.size,
               "pixel_size_m": args.pixel_size, "seed": args.seed,

@@ -31,12 +31,13 @@ from pydantic import (
 )
 
 from reefcli.errors import ReefError
+from reefcli.io.fields import StrictModel
 
 MIN_FEATURE_PX = 4  # a feature narrower than this many pixels cannot be drawn
 
 
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+class _Strict(StrictModel):
+    """Unknown keys, wrong types and numbers out of range are errors (io.fields)."""
 
 
 def _colour(value: str | None) -> str | None:

@@ -22,10 +22,10 @@ from typing import Literal
 from pydantic import BaseModel, ConfigDict, Field, create_model, model_validator
 
 from reefcli.errors import ReefError
+from reefcli.io.fields import StrictModel
 
 
-class _Params(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+class _Params(StrictModel):
 
     irregularity: float = Field(
         0.15, ge=0, le=0.5,
@@ -193,7 +193,7 @@ class _PickSection(BaseModel):
 def _section_model(entries: tuple[tuple[str, str], ...]) -> type[BaseModel]:
     """A model with one field per tip kind, typed by its generator's parameters, so errors
     locate as tips.<kind>.<field> and unknown keys get suggestions."""
-    kinds = create_model("Tips", __config__=ConfigDict(extra="forbid", frozen=True),
+    kinds = create_model("Tips", __base__=StrictModel,
                          **{kind: (TIP_PARAMS[mesh], ...) for kind, mesh in entries})
     return create_model("TipsSection", tips=(kinds, ...))
 
