@@ -137,8 +137,16 @@ def test_declared_sizes(tmp_path, size):
     assert_clean(code, output, [str(exr)])
 
 
+def _as_deep(data: bytes) -> bytes:
+    """The file's header saying it is deep scanline data (the chunks stay flat ones)."""
+    key = b"type\0string\0"
+    at = data.index(key) + len(key)
+    (size,) = struct.unpack_from("<i", data, at)
+    return data[:at] + struct.pack("<i", 12) + b"deepscanline" + data[at + 4 + size:]
+
+
 @pytest.mark.parametrize("damage", ["magic", "version", "flipped header byte",
-                                    "zeroed offsets", "garbage chunks", "text"])
+                                    "zeroed offsets", "garbage chunks", "text", "deep"])
 def test_damaged(tmp_path, damage):
     data = bytearray(_valid_bytes(tmp_path))
     header = _header_end(bytes(data))
@@ -154,6 +162,8 @@ def test_damaged(tmp_path, damage):
         data[header + 200:] = bytes(np.random.default_rng(1).integers(0, 256, len(data)
                                                                        - header - 200,
                                                                        dtype=np.uint8))
+    elif damage == "deep":
+        data = bytearray(_as_deep(bytes(data)))
     else:
         data = bytearray(b"this is not an image\n" * 10)
     exr = tmp_path / "damaged.exr"
