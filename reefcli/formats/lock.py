@@ -52,8 +52,7 @@ def workspace_lock(root: str | Path, exclusive: bool = True) -> Iterator[None]:
             _HELD[key] -= 1
         return
     workspace = (root / "manifest.json").is_file()
-    new = not root.exists() or (root.is_dir() and not workspace and all(
-        p.name == LOCK_FILE or _leftover(p.name) for p in root.iterdir()))
+    new = not root.exists() or (root.is_dir() and not workspace and fresh_folder(root))
     if workspace or (new and exclusive and root.is_dir()):
         fd = _acquire(root, exclusive)
         if exclusive:
@@ -131,6 +130,12 @@ def _release(key: str, fd: int | None, exclusive: bool) -> None:
         fcntl.flock(fd, fcntl.LOCK_UN)
     finally:
         os.close(fd)
+
+
+def fresh_folder(root: Path) -> bool:
+    """A folder holding nothing but reefcli's own lock and temporary files: a workspace a
+    run was beginning when it was killed, not somebody else's folder."""
+    return all(p.name == LOCK_FILE or _leftover(p.name) for p in Path(root).iterdir())
 
 
 def _leftover(name: str) -> bool:

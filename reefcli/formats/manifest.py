@@ -157,13 +157,11 @@ class Workspace:
         """The species file to name in a message about species ``sid``: the one the user
         edits (simulate's recorded input) while it still matches the workspace's copy line
         for line, else the copy the stages read."""
-        from reefcli.io.hashing import sha256_file
-
         copy = self.path("inputs", "species", f"{sid}.yaml")
         try:
             record = self.manifest()["stages"]["simulate"]["inputs"]["species"][sid]
             original = Path(record["path"])
-            if original.is_file() and sha256_file(original) == sha256_file(copy):
+            if original.is_file() and sha256_cached(original) == sha256_cached(copy):
                 return original
         except (KeyError, TypeError, OSError, ReefError):
             pass
@@ -206,14 +204,14 @@ def _shape_problem(data: dict) -> str | None:
 
 def check_out_dir(out: Path) -> Workspace:
     """The workspace at ``out``: a folder that is missing, empty or a workspace already."""
+    from reefcli.formats.lock import fresh_folder
     from reefcli.io.files import check_parents
 
     ws = Workspace(out)
     check_parents(out)
     if out.exists() and not out.is_dir():
         raise ReefError(f"--out: {out} exists and is not a folder")
-    if out.is_dir() and any(p.name != ".reefcli.lock" for p in out.iterdir()) \
-            and not ws.exists():
+    if out.is_dir() and not ws.exists() and not fresh_folder(out):
         raise ReefError(f"--out: {out} is a non-empty folder that is not a reefcli workspace "
                         f"(no manifest.json); refusing to write into it")
     if ws.exists():

@@ -22,12 +22,13 @@ from reefcli.grammar.expand import POP, PUSH, Module
 
 MIN_RADIUS = 1e-3  # m; thinner tubes make needle triangles the checks reject
 LARGEST_ARGUMENT = 1e6  # any length, angle or count an operation takes
-# Resolution and count arguments: the GPU rounds base meshes (PN-AEN), so a few dozen
-# segments is already smooth; scatter and ring place at most this many tips per call.
 TEXT_ARGUMENTS = {"part", "kind"}
 LIST_ARGUMENTS = {"xs", "ys", "radii", "heights"}  # profiles
+# Resolution and count arguments: the GPU rounds base meshes (PN-AEN), so a few dozen
+# segments is already smooth; scatter and ring place at most this many tips per call.
 COUNT_LIMITS = {"segments": (3, 128), "rings": (1, 64), "steps": (1, 512),
                 "count": (0, 10_000), "controls": (2, 64), ("controls", "count"): (2, 64)}
+_COUNTED = {key if isinstance(key, str) else key[1] for key in COUNT_LIMITS}
 
 
 @dataclass
@@ -133,6 +134,10 @@ class Turtle:
         """Arguments are numbers in range before an operation builds anything: a tube of a
         million segments, or a NaN length, is the grammar's (or species file's) error."""
         for name, value in module.args.items():
+            kind = type(value)
+            if (kind is float or kind is int) and name not in _COUNTED and \
+                    -LARGEST_ARGUMENT <= value <= LARGEST_ARGUMENT:
+                continue  # the common case, cheaply (NaN fails the comparison)
             if value is None or isinstance(value, bool):
                 continue  # defaults left out, and flags
             if isinstance(value, str) and name in TEXT_ARGUMENTS:
