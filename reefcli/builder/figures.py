@@ -13,6 +13,9 @@ POTENTIAL_LEVEL = 8
 
 def reef_figures(ws: Workspace) -> dict:
     stages = ws.manifest().get("stages", {})
+    tiled = stages.get("simulate", {}).get("tiled")
+    if tiled:
+        return _tiled_figures(ws, stages, tiled)
     sim = stages.get("simulate", {}).get("stats", {})
     dec = stages.get("decode", {}).get("stats", {})
     bake = stages.get("bake", {}).get("stats", {})
@@ -29,6 +32,27 @@ def reef_figures(ws: Workspace) -> dict:
                       "tip_instances": int(bake.get("instances", 0))},
         "package_bytes": package.get("bytes"),
     }
+
+
+def _tiled_figures(ws: Workspace, stages: dict, tiled: dict) -> dict:
+    """The sums over a tiled build's tile workspaces."""
+    out = {"individuals": {}, "estimate": stages["simulate"].get("estimate"),
+           "unique_meshes": {}, "triangles": {"base": 0, "potential": 0, "tip_instances": 0},
+           "package_bytes": None, "tiles": len(tiled.get("tiles", {}))}
+    size = 0
+    for name in sorted(tiled.get("tiles", {})):
+        tile = Workspace(ws.root / "tiles" / name)
+        if not tile.exists():
+            continue
+        got = reef_figures(tile)
+        for key in ("individuals", "unique_meshes"):
+            for sid, n in got[key].items():
+                out[key][sid] = out[key].get(sid, 0) + n
+        for key, n in got["triangles"].items():
+            out["triangles"][key] += n
+        size += got["package_bytes"] or 0
+    out["package_bytes"] = size or None
+    return out
 
 
 def summary_table(data: dict):

@@ -29,6 +29,11 @@ class BuildReporter(Reporter):
             finally:
                 self._bar = None
 
+    def set_stages(self, stages: int) -> None:
+        """A tiled build has fewer stages than the plan it started with."""
+        if self._bar is not None:
+            self._bar.update(self._overall, total=stages)
+
     def stage_done(self) -> None:
         if self._bar is not None:
             self._bar.advance(self._overall)

@@ -55,6 +55,8 @@ class BuildArgs:
     size: int = DEFAULT_SIZE
     terrain_pixel: float = DEFAULT_PIXEL
     until: str | None = None  # the last stage to run (None: all, up to the package)
+    tile_size: float | None = None  # metres; None: tiles only when the estimate asks
+    scheduler: str | None = None  # local[:N] or tcp://HOST:PORT (None: this process)
 
 
 @dataclass
@@ -76,22 +78,36 @@ def run(args: BuildArgs, report) -> Result:
         if args.until not in names:
             raise ReefError(f"--until {args.until!r}: expected one of {', '.join(names)}")
         names = names[:names.index(args.until) + 1]
+    if args.scheduler is not None:
+        from reefcli.builder.cluster import parse_scheduler
+
+        parse_scheduler(args.scheduler)
     steps: dict[str, _Step] = {}
     warming = warm.start()
     try:
         with report.build(len(names)) as starting:
-            for name in names:
+            i = 0
+            while i < len(names):
+                name = names[i]
+                if name == "simulate":
+                    names = _tiled_names(args, work, names, report)
                 if name == "decode":
                     warm.finish(warming)
                 starting(name)
                 t = time.perf_counter()
-                steps[name] = _STEPS[name](args, work, report)
+                tiled = args.tile_size is not None and name in TILED_STEPS
+                steps[name] = (TILED_STEPS if tiled else STEPS)[name](args, work, report)
                 steps[name].seconds = time.perf_counter() - t
                 report.stage_done()
+                i += 1
         from reefcli.builder.recorded import record_args
 
         record_args(work, args)
     finally:
+        import sys
+
+        if "reefcli.builder.tiled_stages" in sys.modules:
+            sys.modules["reefcli.builder.tiled_stages"].close_runner()
         if warming is not None and warming.poll() is None:
             warming.kill()
             warming.wait()
@@ -289,8 +305,50 @@ def _package(args: BuildArgs, work: Path, report) -> _Step:
     return step
 
 
-_STEPS = {"terrain": _terrain, "simulate": _simulate, "decode": _decode, "bake": _bake,
-          "thumbnails": _thumbnails, "package": _package}
+def _tiled_names(args: BuildArgs, work: Path, names: list[str], report) -> list[str]:
+    """The stages left once simulate knows whether the map is tiled: a tiled build runs
+    simulate, then each tile's decode, bake and package ("tiles"), then the package's root."""
+    from reefcli.builder import tiled
+
+    tile_m = tiled.decide(args, _simulate_args(args, work), report)
+    if tile_m is None:
+        if args.scheduler is not None:
+            report.warn(f"--scheduler {args.scheduler}: the map is one tile (its estimate fits "
+                        f"one machine), so the build runs here; give --tile-size to tile it")
+        return names
+    args.tile_size = tile_m
+    out = [*names[:names.index("simulate")], "simulate", "tiles", "package"]
+    if args.until is not None:
+        last = {"decode": "tiles", "bake": "tiles", "thumbnails": "tiles"}.get(args.until,
+                                                                                args.until)
+        out = out[:out.index(last) + 1]
+    report.set_stages(len(out))
+    return out
+
+
+def _simulate_or_tiles(args: BuildArgs, work: Path, report) -> _Step:
+    if args.tile_size is None:
+        return _simulate(args, work, report)
+    from reefcli.builder import tiled_stages
+
+    return tiled_stages.simulate(args, work, report)
+
+
+def _tiles_step(args, work, report):
+    from reefcli.builder import tiled_stages
+
+    return tiled_stages.tiles(args, work, report)
+
+
+def _tiled_package(args, work, report):
+    from reefcli.builder import tiled_stages
+
+    return tiled_stages.package(args, work, report)
+
+
+STEPS = {"terrain": _terrain, "simulate": _simulate_or_tiles, "decode": _decode, "bake": _bake,
+         "thumbnails": _thumbnails, "package": _package}
+TILED_STEPS = {"tiles": _tiles_step, "package": _tiled_package}
 
 
 def _summary_data(args: BuildArgs, work: Path, steps: dict, seconds: float) -> dict:

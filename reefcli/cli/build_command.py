@@ -58,6 +58,15 @@ def build(
     until: Annotated[str | None, typer.Option(
         help="Stop after this stage (terrain, simulate, decode, bake, thumbnails) "
              "[default: build everything, up to the package].")] = None,
+    tile_size: Annotated[float | None, typer.Option(
+        help="Cut the map into square tiles this many metres across (at least 256), each "
+             "simulated beside its neighbours and packaged as a payload of its own "
+             "[default: tiles only when the capacity estimate passes 2,000,000 "
+             "individuals].", min=256, max=1e6)] = None,
+    scheduler: Annotated[str | None, typer.Option(
+        help="Run a tiled build's tasks on a Dask cluster: local (one worker per core), "
+             "local:N, or tcp://HOST:PORT (docs/cluster.md) [default: this process].")]
+    = None,
     quiet: Quiet = False,
     json: Json = False,
 ) -> None:
@@ -74,5 +83,6 @@ def build(
                       package=package, usdz=usdz, jobs=jobs, seed=seed, count=count,
                       steps=steps, region=parse_region(region), pixel_size=pixel_size,
                       channel=channel, initial=initial, max_individuals=max_individuals,
-                      views=views, force=force, until=until)
+                      views=views, force=force, until=until, tile_size=tile_size,
+                      scheduler=scheduler)
     report.result(build.run(args, report))

@@ -151,3 +151,10 @@ def write_exr(path: str | os.PathLike, channels: Mapping[str, np.ndarray],
     header.update(attributes or {})
     with atomic_path(path) as tmp:
         OpenEXR.File(header, data).write(str(tmp))
+
+
+def declared_shape(path: str | os.PathLike) -> tuple[int, int]:
+    """(rows, columns) the file's header declares, without reading its pixels."""
+    header = read_exr(path, header_only=True).header
+    (x0, y0), (x1, y1) = (np.asarray(c, dtype=np.int64) for c in header["dataWindow"])
+    return int(y1 - y0 + 1), int(x1 - x0 + 1)

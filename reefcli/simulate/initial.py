@@ -9,7 +9,6 @@ from pathlib import Path
 
 import numpy as np
 
-from reefcli import rng as rngs
 from reefcli.errors import ReefError
 
 INITIAL_REQUIRED = ("x", "y", "species")
@@ -93,20 +92,27 @@ def read_initial(path: Path, species_ids: list[str]) -> dict[str, np.ndarray]:
 
 def seed_from_table(sim, table: dict[str, np.ndarray], source) -> None:
     """Hand-placed initial population (``--initial``); every point must be on a wet cell."""
-    t = sim.table
+    check_table(table, sim.table, sim.env.wet, sim.env.pixel_size, source)
+    sim.place(table)
+
+
+def check_table(table: dict[str, np.ndarray], t, wet: np.ndarray, pixel_size: float,
+                source) -> None:
+    """Every row on a wet cell of the map, every radius within its species' range."""
     species = table["species"].astype(np.int16)
     x, y = table["x"], table["y"]
-    row, col, inside = sim.cells(x, y)
-    wet = inside & sim.env.wet[row, col]
-    if not wet.all():
-        k = int(np.flatnonzero(~wet)[0])
+    rows, cols = wet.shape
+    col = np.floor(x / pixel_size).astype(np.int64)
+    row = np.floor(y / pixel_size).astype(np.int64)
+    inside = (col >= 0) & (col < cols) & (row >= 0) & (row < rows)
+    on = inside & wet[np.clip(row, 0, rows - 1), np.clip(col, 0, cols - 1)]
+    if not on.all():
+        k = int(np.flatnonzero(~on)[0])
         where = "outside the depth map" if not inside[k] else "on a dry or no-data cell"
         raise ReefError(f"{source}:{int(table['line'][k])}: x,y = {x[k]:g},{y[k]:g} is {where} "
-                        f"(map extent {sim.extent[0]:g} x {sim.extent[1]:g} m)")
+                        f"(map extent {cols * pixel_size:g} x {rows * pixel_size:g} m)")
     radius = table.get("radius")
-    if radius is None:
-        radius = t.recruit_radius[species]
-    else:
+    if radius is not None:
         lo, hi = t.min_radius[species], t.max_radius[species]
         bad = (radius < lo) | (radius > hi)
         if bad.any():
@@ -114,8 +120,3 @@ def seed_from_table(sim, table: dict[str, np.ndarray], source) -> None:
             raise ReefError(f"{source}:{int(table['line'][k])}: radius: {t.ids[species[k]]} "
                             f"radius must lie in [{lo[k]:g}, {hi[k]:g}] m (min_radius_m, "
                             f"max_radius_m; got {radius[k]:g})")
-    age = table.get("age")
-    if age is None:
-        age = np.zeros(len(x))
-    gen = rngs.stream(sim.seed, "simulate.initial")
-    sim.add(species, x, y, radius, age.astype(np.int32), gen)

@@ -24,11 +24,17 @@ CHUNKS = 8  # parallel work units of compete(); fixed, so results never depend o
 class Grid:
     """Individuals bucketed by cell (a counting sort), rebuilt each step."""
 
-    def __init__(self, x: np.ndarray, y: np.ndarray, extent: tuple[float, float], cell: float):
+    def __init__(self, x: np.ndarray, y: np.ndarray, extent: tuple[float, float], cell: float,
+                 origin: tuple[float, float] = (0.0, 0.0)):
+        """``extent`` metres from ``origin``: a tile's area of the map, or the whole map.
+        Positions stay in map coordinates; the origin only places the cells, so a distance
+        is computed from the same numbers whatever area the grid covers."""
         self.cell = float(cell)
+        self.ox, self.oy = float(origin[0]), float(origin[1])
         self.ncx = max(1, int(np.ceil(extent[0] / cell)))
         self.ncy = max(1, int(np.ceil(extent[1] / cell)))
-        self.start, self.order = _bucket(x, y, self.cell, self.ncx, self.ncy)
+        self.start, self.order = _bucket(x, y, self.cell, self.ncx, self.ncy, self.ox,
+                                         self.oy)
 
     def sorted(self, a: np.ndarray) -> np.ndarray:
         return np.ascontiguousarray(a[self.order])
@@ -48,19 +54,19 @@ def grid_cell_size(radius: np.ndarray, extent: tuple[float, float]) -> float:
 
 
 @njit(cache=True)
-def _cell_of(x, y, cell, ncx, ncy):
-    cx = min(max(int(x / cell), 0), ncx - 1)
-    cy = min(max(int(y / cell), 0), ncy - 1)
+def _cell_of(x, y, cell, ncx, ncy, ox, oy):
+    cx = min(max(int((x - ox) / cell), 0), ncx - 1)
+    cy = min(max(int((y - oy) / cell), 0), ncy - 1)
     return cx, cy
 
 
 @njit(cache=True)
-def _bucket(x, y, cell, ncx, ncy):
+def _bucket(x, y, cell, ncx, ncy, ox, oy):
     n = x.shape[0]
     ids = np.empty(n, dtype=np.int64)
     start = np.zeros(ncx * ncy + 1, dtype=np.int64)
     for i in range(n):
-        cx, cy = _cell_of(x[i], y[i], cell, ncx, ncy)
+        cx, cy = _cell_of(x[i], y[i], cell, ncx, ncy, ox, oy)
         ids[i] = cy * ncx + cx
         start[ids[i] + 1] += 1
     for c in range(ncx * ncy):
@@ -74,21 +80,23 @@ def _bucket(x, y, cell, ncx, ncy):
 
 
 @njit(cache=True)
-def _compete_rows(y0, y1, x, y, r, score, layer, start, cell, ncx, ncy, keep, cap, inhibited):
+def _compete_rows(y0, y1, x, y, r, score, layer, ids, counted, start, cell, ncx, ncy, ox, oy,
+                  keep, cap, inhibited):
     pairs = 0
     for cyi in range(y0, y1):
         for cxi in range(ncx):
             ci = cyi * ncx + cxi
             for i in range(start[ci], start[ci + 1]):
                 ri = r[i]
-                gx0, gy0 = _cell_of(x[i] - 2.0 * ri, y[i] - 2.0 * ri, cell, ncx, ncy)
-                gx1, gy1 = _cell_of(x[i] + 2.0 * ri, y[i] + 2.0 * ri, cell, ncx, ncy)
+                gx0, gy0 = _cell_of(x[i] - 2.0 * ri, y[i] - 2.0 * ri, cell, ncx, ncy, ox, oy)
+                gx1, gy1 = _cell_of(x[i] + 2.0 * ri, y[i] + 2.0 * ri, cell, ncx, ncy, ox, oy)
                 for gy in range(gy0, gy1 + 1):
                     for gx in range(gx0, gx1 + 1):
                         c = gy * ncx + gx
                         for j in range(start[c], start[c + 1]):
                             rj = r[j]
-                            if j == i or rj > ri or (rj == ri and j < i) or layer[j] != layer[i]:
+                            if j == i or rj > ri or (rj == ri and ids[j] < ids[i]) \
+                                    or layer[j] != layer[i]:
                                 continue
                             dx = x[j] - x[i]
                             dy = y[j] - y[i]
@@ -96,7 +104,8 @@ def _compete_rows(y0, y1, x, y, r, score, layer, start, cell, ncx, ncy, keep, ca
                             d2 = dx * dx + dy * dy
                             if d2 >= s * s:
                                 continue
-                            pairs += 1
+                            if counted[i]:
+                                pairs += 1
                             if score[j] > score[i]:
                                 loser, winner = i, j
                             else:
@@ -109,14 +118,15 @@ def _compete_rows(y0, y1, x, y, r, score, layer, start, cell, ncx, ncy, keep, ca
 
 
 @njit(cache=True, parallel=True)
-def compete(x, y, r, score, layer, start, cell, ncx, ncy, allowed):
+def compete(x, y, r, score, layer, ids, counted, start, cell, ncx, ncy, ox, oy, allowed):
     """Resolve every overlapping same-layer pair (arrays sorted by cell).
 
     Returns, per individual, whether it lost any contest (inhibited), the largest radius it
     may keep so that no pair overlaps by more than ``allowed`` (r_i + r_j) -- the loser of a
-    pair at distance d keeps at most d / (1 - allowed) - r_winner -- and the pair count.
-    Radii only ever shrink, so a pair satisfied once stays satisfied. Ties go to the larger,
-    then to the earlier individual.
+    pair at distance d keeps at most d / (1 - allowed) - r_winner -- and the count of pairs
+    whose larger member is ``counted`` (a tile's own individuals, not its neighbours'). Radii
+    only ever shrink, so a pair satisfied once stays satisfied. Ties go to the larger, then
+    to the smaller id: never to a place in the arrays, which differs from tile to tile.
     """
     n = x.shape[0]
     keep = 1.0 / (1.0 - allowed)
@@ -127,8 +137,8 @@ def compete(x, y, r, score, layer, start, cell, ncx, ncy, allowed):
         caps[k] = r
         y0 = ncy * k // CHUNKS
         y1 = ncy * (k + 1) // CHUNKS
-        counts[k] = _compete_rows(y0, y1, x, y, r, score, layer, start, cell, ncx, ncy, keep,
-                                  caps[k], flags[k])
+        counts[k] = _compete_rows(y0, y1, x, y, r, score, layer, ids, counted, start, cell,
+                                  ncx, ncy, ox, oy, keep, caps[k], flags[k])
     cap = r.copy()
     inhibited = np.zeros(n, dtype=np.bool_)
     for k in range(CHUNKS):
@@ -141,13 +151,13 @@ def compete(x, y, r, score, layer, start, cell, ncx, ncy, allowed):
 
 
 @njit(cache=True, parallel=True)
-def _covered(px, py, pr, player, x, y, r, layer, start, cell, ncx, ncy, reach, keep):
+def _covered(px, py, pr, player, x, y, r, layer, start, cell, ncx, ncy, ox, oy, reach, keep):
     m = px.shape[0]
     out = np.zeros(m, dtype=np.bool_)
     for k in prange(m):
         w = reach + pr[k]
-        gx0, gy0 = _cell_of(px[k] - w, py[k] - w, cell, ncx, ncy)
-        gx1, gy1 = _cell_of(px[k] + w, py[k] + w, cell, ncx, ncy)
+        gx0, gy0 = _cell_of(px[k] - w, py[k] - w, cell, ncx, ncy, ox, oy)
+        gx1, gy1 = _cell_of(px[k] + w, py[k] + w, cell, ncx, ncy, ox, oy)
         hit = False
         for gy in range(gy0, gy1 + 1):
             for gx in range(gx0, gx1 + 1):
@@ -167,43 +177,38 @@ def _covered(px, py, pr, player, x, y, r, layer, start, cell, ncx, ncy, reach, k
 
 
 @njit(cache=True)
-def _first_come(px, py, pr, player, cell, ncx, ncy, keep):
-    """Greedy in candidate order: drop a candidate that overlaps an earlier kept one."""
+def _outranked(px, py, pr, player, rank, start, cell, ncx, ncy, ox, oy, keep):
+    """Per candidate (sorted by cell): does a candidate of its layer with a smaller rank
+    overlap it? A rule of pairs, so its answer for a candidate depends only on the
+    candidates around it."""
     m = px.shape[0]
-    ok = np.zeros(m, dtype=np.bool_)
-    head = -np.ones(ncx * ncy, dtype=np.int64)  # per cell: newest kept candidate
-    nxt = -np.ones(m, dtype=np.int64)  # per kept candidate: the one kept before it there
+    out = np.zeros(m, dtype=np.bool_)
     w = 2.0 * pr.max() if m else 0.0
     for k in range(m):
-        gx0, gy0 = _cell_of(px[k] - w, py[k] - w, cell, ncx, ncy)
-        gx1, gy1 = _cell_of(px[k] + w, py[k] + w, cell, ncx, ncy)
-        free = True
+        gx0, gy0 = _cell_of(px[k] - w, py[k] - w, cell, ncx, ncy, ox, oy)
+        gx1, gy1 = _cell_of(px[k] + w, py[k] + w, cell, ncx, ncy, ox, oy)
         for gy in range(gy0, gy1 + 1):
             for gx in range(gx0, gx1 + 1):
-                q = head[gy * ncx + gx]
-                while free and q >= 0:
-                    if player[q] == player[k]:
+                c = gy * ncx + gx
+                for q in range(start[c], start[c + 1]):
+                    if rank[q] < rank[k] and player[q] == player[k]:
                         s = keep * (pr[q] + pr[k])
                         if (px[q] - px[k]) ** 2 + (py[q] - py[k]) ** 2 < s * s:
-                            free = False
-                    q = nxt[q]
-        if free:
-            ok[k] = True
-            cx, cy = _cell_of(px[k], py[k], cell, ncx, ncy)
-            nxt[k] = head[cy * ncx + cx]
-            head[cy * ncx + cx] = k
-    return ok
+                            out[k] = True
+    return out
 
 
-def settle(px, py, pr, player, x, y, r, layer, extent, cell, allowed):
+def settle(px, py, pr, player, rank, x, y, r, layer, extent, origin, cell, allowed):
     """Which candidate recruits find free substrate.
 
-    A candidate settles when it overlaps no resident of its layer, nor an earlier settler, by
-    more than the competition rule allows. Residents are split into size classes (radius up
-    to cell * 2^L), each bucketed on a grid of its own cell size -- a hierarchical hash grid --
-    so a query near a 4 m Porites does not scan hundreds of cells of 1 cm recruits. The
-    residents test runs in parallel; the settlers-among-themselves test is first come, first
-    served in candidate order, so the result is deterministic.
+    A candidate is free when it overlaps no resident of its layer by more than the
+    competition rule allows; a free candidate settles unless a free candidate of its layer
+    with a smaller ``rank`` (its priority, drawn per larva) overlaps it so. Residents are
+    split into size classes (radius up to cell * 2^L), each bucketed on a grid of its own
+    cell size -- a hierarchical hash grid -- so a query near a 4 m Porites does not scan
+    hundreds of cells of 1 cm recruits. Both rules are local: the answer for a candidate
+    depends on what lies within a few radii of it, which is what lets a tile decide its own
+    settlers (reefcli/simulate/phases.py).
     """
     keep = 1.0 - allowed
     m = len(px)
@@ -215,31 +220,33 @@ def settle(px, py, pr, player, x, y, r, layer, extent, cell, allowed):
     for lv in np.unique(level[alive]):
         sel = np.flatnonzero(alive & (level == lv))
         size = cell * 2.0**lv
-        grid = Grid(x[sel], y[sel], extent, size)
+        grid = Grid(x[sel], y[sel], extent, size, origin)
         members = sel[grid.order]
         todo = np.flatnonzero(~covered)
         covered[todo] = _covered(px[todo], py[todo], pr[todo], player[todo], x[members],
                                  y[members], r[members], layer[members], grid.start, grid.cell,
-                                 grid.ncx, grid.ncy, size, keep)
+                                 grid.ncx, grid.ncy, grid.ox, grid.oy, size, keep)
+    idx = np.flatnonzero(~covered)
     free = ~covered
-    idx = np.flatnonzero(free)
-    ncx = max(1, int(np.ceil(extent[0] / cell)))
-    ncy = max(1, int(np.ceil(extent[1] / cell)))
-    first = _first_come(px[idx], py[idx], pr[idx], player[idx], cell, ncx, ncy, keep)
-    free[idx[~first]] = False
+    if len(idx):
+        grid = Grid(px[idx], py[idx], extent, max(cell, 2.0 * float(pr[idx].max())), origin)
+        o = idx[grid.order]
+        lost = _outranked(px[o], py[o], pr[o], player[o], rank[o], grid.start, grid.cell,
+                          grid.ncx, grid.ncy, grid.ox, grid.oy, keep)
+        free[o[lost]] = False
     return free
 
 
 @njit(cache=True)
-def _worst_rows(y0, y1, x, y, r, layer, start, cell, ncx, ncy):
+def _worst_rows(y0, y1, x, y, r, layer, start, cell, ncx, ncy, ox, oy):
     worst = 0.0
     for cyi in range(y0, y1):
         for cxi in range(ncx):
             ci = cyi * ncx + cxi
             for i in range(start[ci], start[ci + 1]):
                 ri = r[i]
-                gx0, gy0 = _cell_of(x[i] - 2.0 * ri, y[i] - 2.0 * ri, cell, ncx, ncy)
-                gx1, gy1 = _cell_of(x[i] + 2.0 * ri, y[i] + 2.0 * ri, cell, ncx, ncy)
+                gx0, gy0 = _cell_of(x[i] - 2.0 * ri, y[i] - 2.0 * ri, cell, ncx, ncy, ox, oy)
+                gx1, gy1 = _cell_of(x[i] + 2.0 * ri, y[i] + 2.0 * ri, cell, ncx, ncy, ox, oy)
                 for gy in range(gy0, gy1 + 1):
                     for gx in range(gx0, gx1 + 1):
                         c = gy * ncx + gx
@@ -254,49 +261,51 @@ def _worst_rows(y0, y1, x, y, r, layer, start, cell, ncx, ncy):
 
 
 @njit(cache=True, parallel=True)
-def max_overlap(x, y, r, layer, start, cell, ncx, ncy):
+def max_overlap(x, y, r, layer, start, cell, ncx, ncy, ox=0.0, oy=0.0):
     """Largest (r_i + r_j - d) / (r_i + r_j) over same-layer pairs (arrays sorted by cell):
     the self-check of the competition rule."""
     worst = np.zeros(CHUNKS)
     for k in prange(CHUNKS):
         worst[k] = _worst_rows(ncy * k // CHUNKS, ncy * (k + 1) // CHUNKS, x, y, r, layer,
-                               start, cell, ncx, ncy)
+                               start, cell, ncx, ncy, ox, oy)
     return worst.max()
 
 
 @njit(cache=True)
-def _host_of_points(px, py, want, reach, hx, hy, hr, hsp, start, cell, ncx, ncy, span):
+def _host_of_points(px, py, want, reach, hx, hy, hr, hsp, hid, start, cell, ncx, ncy, ox, oy,
+                    span):
     m = px.shape[0]
     out = -np.ones(m, dtype=np.int64)
     for k in range(m):
         w = span + reach[k]
-        gx0, gy0 = _cell_of(px[k] - w, py[k] - w, cell, ncx, ncy)
-        gx1, gy1 = _cell_of(px[k] + w, py[k] + w, cell, ncx, ncy)
+        gx0, gy0 = _cell_of(px[k] - w, py[k] - w, cell, ncx, ncy, ox, oy)
+        gx1, gy1 = _cell_of(px[k] + w, py[k] + w, cell, ncx, ncy, ox, oy)
         for gy in range(gy0, gy1 + 1):
             for gx in range(gx0, gx1 + 1):
                 c = gy * ncx + gx
                 for j in range(start[c], start[c + 1]):
-                    if hsp[j] == want[k] and (out[k] < 0 or j < out[k]):
+                    if hsp[j] == want[k] and (out[k] < 0 or hid[j] < hid[out[k]]):
                         s = hr[j] + reach[k]
                         if (hx[j] - px[k]) ** 2 + (hy[j] - py[k]) ** 2 <= s * s:
                             out[k] = j
     return out
 
 
-def host_within_reach(px, py, want, reach, hx, hy, hr, hsp, extent):
+def host_within_reach(px, py, want, reach, hx, hy, hr, hsp, hid, extent, origin=(0.0, 0.0)):
     """For each point, the index (into hx, hy, hr, hsp) of a host of species ``want`` whose
     edge is within ``reach`` (distance to its centre <= its radius + reach), or -1; of
-    several, the first in cell order. Hosts are few (anemones): cells at least as wide as
-    the largest host plus reach, and no more than 128 across the map (fewer cells to set up
-    each step than there would be hosts to scan)."""
+    several, the one with the smallest id ``hid``. Hosts are few (anemones): cells at least
+    as wide as the largest host plus reach, and no more than 128 across the area (fewer
+    cells to set up each step than there would be hosts to scan)."""
     m = len(px)
     if m == 0 or len(hx) == 0:
         return -np.ones(m, dtype=np.int64)
     span = float(hr.max())
-    grid = Grid(hx, hy, extent, max(span + float(reach.max()), max(extent) / 128.0, 1e-3))
+    grid = Grid(hx, hy, extent, max(span + float(reach.max()), max(extent) / 128.0, 1e-3),
+                origin)
     found = _host_of_points(px, py, want, reach, grid.sorted(hx), grid.sorted(hy),
-                            grid.sorted(hr), grid.sorted(hsp), grid.start, grid.cell,
-                            grid.ncx, grid.ncy, span)
+                            grid.sorted(hr), grid.sorted(hsp), grid.sorted(hid), grid.start,
+                            grid.cell, grid.ncx, grid.ncy, grid.ox, grid.oy, span)
     return np.where(found >= 0, grid.order[np.maximum(found, 0)], -1)
 
 

@@ -29,13 +29,6 @@ from reefcli.version import __version__
 
 
 def run(args: SimulateArgs, report: Reporter) -> Result:
-    from reefcli.formats.environment import ENVIRONMENT_EXR, write_environment
-    from reefcli.formats.population import (
-        POPULATION_CSV,
-        POPULATION_NPZ,
-        population_csv,
-        write_population,
-    )
     from reefcli.simulate.initial import read_initial, seed_from_table
     from reefcli.simulate.model import Simulation
     from reefcli.terrain.depth import seabed_z
@@ -86,24 +79,8 @@ def run(args: SimulateArgs, report: Reporter) -> Result:
     t = time.perf_counter()
     pop = sim.population.sorted_by_id()
     z = seabed_z(env.depth, pixel_size, pop.x, pop.y)
-    ids = sim.table.ids
     begin_workspace(ws.root)  # the folder, its lock and a manifest before the first file
-    outputs = {"layer": "layers/simulate.usdc", "population_csv": POPULATION_CSV,
-               "population_npz": POPULATION_NPZ, "environment": ENVIRONMENT_EXR,
-               "species": [], "site": "inputs/site.yaml"}
-    write_environment(ws.path(ENVIRONMENT_EXR), env.channels(), pixel_size)
-    atomic.write_bytes(ws.path(POPULATION_CSV), population_csv(pop, ids, z))
-    write_population(ws.path(POPULATION_NPZ), pop, ids, z)
-    for path, sp in loaded:
-        ws.copy_input(path, "species", f"{sp.id}.yaml")
-        outputs["species"].append(f"inputs/species/{sp.id}.yaml")
-    import yaml
-
-    atomic.write_text(ws.path("inputs", "site.yaml"),
-                      yaml.safe_dump(site.model_dump(mode="json"), sort_keys=False))
-    from reefcli.simulate.usd_layer import write_simulate_layer
-
-    write_simulate_layer(ws.layer_path("simulate"), species, pop, z, env.depth, pixel_size)
+    outputs = write_outputs(ws, env, loaded, site, pop, z)
     timings["write_s"] = time.perf_counter() - t
 
     if args.plot:
@@ -111,15 +88,8 @@ def run(args: SimulateArgs, report: Reporter) -> Result:
         outputs["plots"] = write_plots(ws, env, species, sim, pop, site)
         timings["plots_s"] = time.perf_counter() - t
 
-    per_species = {}
-    for k, sp in enumerate(species):
-        sel = pop.species == k
-        per_species[sp.id] = {
-            "count": int(sel.sum()),
-            "cover": float(np.pi * np.sum(pop.radius[sel] ** 2) / (sim.wet_area_ha * 1e4)),
-            "median_depth_m": float(np.median(-z[sel])) if sel.any() else None,
-            "mean_radius_m": float(pop.radius[sel].mean()) if sel.any() else None,
-        }
+    ids = sim.table.ids
+    per_species = species_figures(pop, ids, z, sim.wet_area_ha * 1e4)
     sim_s = timings["simulation_s"]
     stats = {
         "individuals": len(pop), "initial_individuals": initial_count, "steps": args.steps,
@@ -127,10 +97,7 @@ def run(args: SimulateArgs, report: Reporter) -> Result:
         "individual_steps_per_s": individual_steps / sim_s if sim_s > 0 else None,
         "wet_area_m2": sim.wet_area_ha * 1e4, "map_shape": list(env.depth.shape),
         "max_overlap": sim.max_overlap(), "per_species": per_species,
-        "history": [{"step": h.step + 1, "count": h.count, "births": h.births,
-                     "deaths": h.deaths, "pairs": h.pairs, "cover": float(h.cover.sum()),
-                     "counts": {ids[k]: int(c) for k, c in enumerate(h.counts)}}
-                    for h in sim.history],
+        "history": history_figures(sim.history, ids),
     }
     timings["total_s"] = time.perf_counter() - t0
     inputs = {"depth": file_record(args.depth),
@@ -178,3 +145,52 @@ def write_plots(ws: Workspace, env, species, sim, pop, site) -> list[str]:
     else:
         del out["history"]
     return [ws.rel(p) for p in out.values()]
+
+
+def write_outputs(ws: Workspace, env, loaded, site, pop, z) -> dict:
+    """The simulate stage's files (all but the manifest entry and plots), and their names."""
+    import yaml
+
+    from reefcli.formats.environment import ENVIRONMENT_EXR, write_environment
+    from reefcli.formats.population import (
+        POPULATION_CSV,
+        POPULATION_NPZ,
+        population_csv,
+        write_population,
+    )
+    from reefcli.simulate.usd_layer import write_simulate_layer
+
+    species = [s for _p, s in loaded]
+    ids = [s.id for s in species]
+    outputs = {"layer": "layers/simulate.usdc", "population_csv": POPULATION_CSV,
+               "population_npz": POPULATION_NPZ, "environment": ENVIRONMENT_EXR,
+               "species": [], "site": "inputs/site.yaml"}
+    write_environment(ws.path(ENVIRONMENT_EXR), env.channels(), env.pixel_size)
+    atomic.write_bytes(ws.path(POPULATION_CSV), population_csv(pop, ids, z))
+    write_population(ws.path(POPULATION_NPZ), pop, ids, z)
+    for path, sp in loaded:
+        ws.copy_input(path, "species", f"{sp.id}.yaml")
+        outputs["species"].append(f"inputs/species/{sp.id}.yaml")
+    atomic.write_text(ws.path("inputs", "site.yaml"),
+                      yaml.safe_dump(site.model_dump(mode="json"), sort_keys=False))
+    write_simulate_layer(ws.layer_path("simulate"), species, pop, z, env.depth, env.pixel_size)
+    return outputs
+
+
+def species_figures(pop, ids: list[str], z, wet_m2: float) -> dict:
+    out = {}
+    for k, sid in enumerate(ids):
+        sel = pop.species == k
+        out[sid] = {
+            "count": int(sel.sum()),
+            "cover": float(np.pi * np.sum(pop.radius[sel] ** 2) / wet_m2),
+            "median_depth_m": float(np.median(-z[sel])) if sel.any() else None,
+            "mean_radius_m": float(pop.radius[sel].mean()) if sel.any() else None,
+        }
+    return out
+
+
+def history_figures(history, ids: list[str]) -> list[dict]:
+    return [{"step": h.step + 1, "count": h.count, "births": h.births, "deaths": h.deaths,
+             "pairs": h.pairs, "cover": float(h.cover.sum()),
+             "counts": {ids[k]: int(c) for k, c in enumerate(h.counts)}} for h in history]
