@@ -147,7 +147,7 @@ def test_killed_worker_still_gives_the_same_bytes(tiled_inputs, serial_build, cl
         deadline = time.time() + 300
         while time.time() < deadline and not killed:
             for addr, keys in client.processing().items():
-                if any("-tile-" in str(k) for k in keys):
+                if any("-tile-t" in str(k) for k in keys):
                     pid = client.run(os.getpid, workers=[addr])[addr]
                     time.sleep(1.0)  # well inside the task
                     os.kill(pid, signal.SIGKILL)

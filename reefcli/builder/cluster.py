@@ -60,11 +60,6 @@ class DaskRunner:
     def gather(self, handles: list) -> list:
         return self.client.gather(handles)
 
-    def scatter(self, value):
-        """``value`` sent to a worker as one object (a dict given to Dask's scatter itself
-        would be sent value by value, under its own keys)."""
-        return self.client.scatter([value], hash=False)[0]
-
 
 @contextmanager
 def open_runner(spec: str | None):

@@ -50,7 +50,7 @@ class Prepared:
     """The whole map's inputs, read once on the client."""
 
     def __init__(self, sim_args):
-        from reefcli.ecology.environment import compute_environment
+        from reefcli.ecology.environment import MapFields, wave_field
         from reefcli.simulate.capacity import check_cells, check_start
         from reefcli.simulate.depth_input import read_depth
         from reefcli.simulate.initial import initial_rows
@@ -64,8 +64,8 @@ class Prepared:
         self.dm = read_depth(sim_args.depth, sim_args.channel, self.site.terrain.pixel_size_m,
                              sim_args.pixel_size, sim_args.region)
         check_cells(self.dm, sim_args.depth)
-        self.env = compute_environment(self.dm.depth, self.dm.pixel_size, self.site,
-                                       self.species)
+        depth, height = wave_field(self.dm.depth, self.dm.pixel_size, self.site)
+        self.env = MapFields(depth, height, self.dm.pixel_size, self.site, self.species)
         self.start = sim_args.count if sim_args.initial is None else \
             initial_rows(sim_args.initial)
         check_start(self.start, "--count" if sim_args.initial is None else
@@ -82,7 +82,6 @@ class Prepared:
 def simulate_tiles(prep: Prepared, work: Path, tile_m: float, runner, report) -> dict:
     """Steps 1-2 and the tiles' simulate workspaces; returns the main entry's tiles table."""
     from reefcli.simulate import phases, tiled
-    from reefcli.simulate.model import growth_stack
     from reefcli.simulate.species_table import SpeciesTable
     from reefcli.simulate.spread import block_counts
     from reefcli.simulate.tiling import Tiling
@@ -94,14 +93,14 @@ def simulate_tiles(prep: Prepared, work: Path, tile_m: float, runner, report) ->
     model = phases.Model(table, prep.site.simulation, a.seed, tiling)
     tiled.check_tiling(model)
     margin = math.ceil(model.strip_m / px) + 1
-    stack = growth_stack(env, prep.species)
-    channels = env.channels()
+    fields = write_fields(work, env)
     envs, crops = {}, {}
     for t in tiling.tiles():
-        te = phases.TileEnv.crop(stack, env.wet, t, margin)
-        crop = {k: np.ascontiguousarray(v[t.rows, t.cols]) for k, v in channels.items()}
-        envs[t.name] = runner.scatter(te) if hasattr(runner, "scatter") else te
-        crops[t.name] = runner.scatter(crop) if hasattr(runner, "scatter") else crop
+        rows, cols = _with_margin(t, margin, env.depth.shape)
+        made = runner.submit(f"environment-{t.name}", tiled.in_tile, t.name, tile_environment,
+                             fields, (rows, cols), t, px, prep.site, prep.species)
+        envs[t.name] = runner.submit(f"tile-env-{t.name}", _pick, made, 0)
+        crops[t.name] = runner.submit(f"tile-channels-{t.name}", _pick, made, 1)
     if a.initial is not None:
         from reefcli.simulate.initial import check_table, read_initial
 
@@ -149,6 +148,52 @@ class TileInputs:
     steps: int
     count: int | None
     seed: int
+
+
+def _with_margin(tile, margin: int, shape) -> tuple[slice, slice]:
+    return (slice(max(tile.rows.start - margin, 0), min(tile.rows.stop + margin, shape[0])),
+            slice(max(tile.cols.start - margin, 0), min(tile.cols.stop + margin, shape[1])))
+
+
+def _pick(pair, k: int):
+    return pair[k]
+
+
+FIELDS = ("depth", "wave_height")
+
+
+def write_fields(work: Path, fields) -> dict[str, str]:
+    """The whole map's depth and wave height, as .npy files in the workspace's cache: each
+    tile's task reads its crop from the shared folder, and a task rerun (a worker lost)
+    reads it again."""
+    from reefcli.io.atomic import atomic_path
+
+    out = {}
+    for name, a in zip(FIELDS, (fields.depth, fields.height), strict=True):
+        path = Path(work) / "cache" / f"{name}.npy"
+        path.parent.mkdir(parents=True, exist_ok=True)
+        with atomic_path(path) as tmp, open(tmp, "wb") as fh:
+            np.save(fh, a)
+        out[name] = str(path.resolve())
+    return out
+
+
+def tile_environment(fields: dict, crop: tuple[slice, slice], tile, pixel_size: float, site,
+                     species) -> tuple:
+    """A tile's environment from its crop (with margin) of the depth and wave height: its
+    TileEnv for the model, and its own cells' channels for its workspace."""
+    from reefcli.ecology.environment import local_environment
+    from reefcli.simulate import phases
+    from reefcli.simulate.model import growth_stack
+
+    depth, height = (np.ascontiguousarray(np.load(fields[n], mmap_mode="r")[crop])
+                     for n in FIELDS)
+    env = local_environment(depth, height, pixel_size, site, species)
+    r0, c0 = crop[0].start, crop[1].start
+    te = phases.TileEnv(growth_stack(env, species), env.wet, r0, c0, pixel_size)
+    rs = slice(tile.rows.start - r0, tile.rows.stop - r0)
+    cs = slice(tile.cols.start - c0, tile.cols.stop - c0)
+    return te, {k: np.ascontiguousarray(v[rs, cs]) for k, v in env.channels().items()}
 
 
 def write_tile(folder: Path, tile, pop, crop: dict, prep: TileInputs) -> dict:

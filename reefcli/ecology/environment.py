@@ -73,6 +73,14 @@ def shelter(cap: np.ndarray, free: np.ndarray, direction_deg: float, pixel_size:
 
 def compute_environment(depth: np.ndarray, pixel_size: float, site: Site,
                         species: list[Species]) -> Environment:
+    depth, height = wave_field(depth, pixel_size, site)
+    return local_environment(depth, height, pixel_size, site, species)
+
+
+def wave_field(depth: np.ndarray, pixel_size: float, site: Site) -> tuple[np.ndarray,
+                                                                          np.ndarray]:
+    """The wet depth (NaN where dry) and the wave height of every cell: the one part of the
+    environment that reads the whole map, marching downwave (``shelter``)."""
     depth = wet_depth(depth)
     wet = np.isfinite(depth)
     h = np.where(wet, depth, 1.0).astype(np.float64)
@@ -82,6 +90,18 @@ def compute_environment(depth: np.ndarray, pixel_size: float, site: Site,
     cap = np.where(wet, np.minimum(free, wv.breaking_index * h), 0.0)
     height = shelter(cap, free, wv.direction_deg, pixel_size, wv.recovery_m) if wv.sheltering \
         else cap
+    return depth, height
+
+
+def local_environment(depth: np.ndarray, height: np.ndarray, pixel_size: float, site: Site,
+                      species: list[Species]) -> Environment:
+    """Everything else, cell by cell from the depth and the wave height: a crop of the map
+    gives the same values as the whole map (a tiled build computes each tile's on its
+    worker)."""
+    wet = np.isfinite(depth)
+    h = np.where(wet, depth, 1.0).astype(np.float64)
+    wv = site.waves
+    k = waves.wavenumber(h, wv.period_s)
     u_b = waves.orbital_velocity(height, k, h, wv.period_s)
     fw = waves.friction_factor(site.bed.roughness_m, waves.excursion_amplitude(u_b, wv.period_s))
     tau = waves.bed_shear_stress(u_b, fw, site.water.density_kg_m3)
@@ -109,3 +129,30 @@ def depth_profile(site: Site, species: list[Species], depths: np.ndarray) -> dic
     light = irradiance(depths, site.water.surface_irradiance, site.water.attenuation_per_m)
     return {"depth": depths, "wave_height": height, "shear_stress": tau, "light": light,
             "growth": {sp.id: growth_factor(sp.ecology, depths, light, tau) for sp in species}}
+
+
+@dataclass
+class MapFields:
+    """A map's depth and wave height, from which any part of its environment is computed
+    where it is needed (a tiled build keeps only these two on the client)."""
+
+    depth: np.ndarray  # wet depth, NaN where dry
+    height: np.ndarray  # wave height (wave_field)
+    pixel_size: float
+    site: Site
+    species: list[Species]
+
+    @property
+    def wet(self) -> np.ndarray:
+        return np.isfinite(self.depth)
+
+    def environment(self, rows=slice(None), cols=slice(None)) -> Environment:
+        return local_environment(np.ascontiguousarray(self.depth[rows, cols]),
+                                 np.ascontiguousarray(self.height[rows, cols]),
+                                 self.pixel_size, self.site, self.species)
+
+    def growth_stack_at(self, row: np.ndarray, col: np.ndarray) -> np.ndarray:
+        """(species, points) growth factors of the cells (row, col)."""
+        env = local_environment(self.depth[row, col][None, :], self.height[row, col][None, :],
+                                self.pixel_size, self.site, self.species)
+        return np.stack([env.growth[s.id][0] for s in self.species])

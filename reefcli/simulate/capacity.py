@@ -87,10 +87,14 @@ def _windows(env, gen: np.random.Generator) -> tuple[list[tuple[slice, slice]], 
 
 def _mosaic(env, windows: list[tuple[slice, slice]]):
     """The windows side by side in one row: one environment for one pilot simulation."""
-    from reefcli.ecology.environment import Environment
+    from reefcli.ecology.environment import Environment, MapFields, local_environment
 
     def row(a):
         return np.ascontiguousarray(np.concatenate([a[rs, cs] for rs, cs in windows], axis=1))
+
+    if isinstance(env, MapFields):
+        return local_environment(row(env.depth), row(env.height), env.pixel_size, env.site,
+                                 env.species)
 
     return Environment(depth=row(env.depth), pixel_size=env.pixel_size,
                        wave_height=row(env.wave_height),
@@ -110,7 +114,11 @@ class _Tiles:
         self.width = side * env.pixel_size
         self.origin = np.array([(cs.start, rs.start) for rs, cs in windows],
                                dtype=np.float64) * env.pixel_size  # tile corner, full map
-        self.growth = np.stack([env.growth[s.id] for s in species])
+        from reefcli.ecology.environment import MapFields
+
+        self.fields = env if isinstance(env, MapFields) else None
+        self.growth = None if self.fields is not None else \
+            np.stack([env.growth[s.id] for s in species])
         self.shape = env.depth.shape
 
     def redirect(self, species, mother_x, mother_y, x, y):
@@ -122,7 +130,12 @@ class _Tiles:
             np.int64)
         inside = (col >= 0) & (col < self.shape[1]) & (row >= 0) & (row < self.shape[0])
         g = np.full(len(x), -1.0)
-        g[inside] = self.growth[species[inside].astype(np.int64), row[inside], col[inside]]
+        sp = species[inside].astype(np.int64)
+        if self.fields is not None:
+            stack = self.fields.growth_stack_at(row[inside], col[inside])
+            g[inside] = stack[sp, np.arange(len(sp))]
+        else:
+            g[inside] = self.growth[sp, row[inside], col[inside]]
         lands = np.isfinite(g) & (g > 0)
         local_x = np.mod(x - tile * self.width, self.width) + tile * self.width
         return local_x, np.mod(y, self.width), lands
