@@ -61,7 +61,7 @@ def simulate(args, work: Path, report):
     prep = tiled.prepared(sim_args)
     estimate = prep.estimate()
     check_capacity(_per_tile(estimate, prep, args.tile_size), sim_args.max_individuals,
-                   prep.dm)
+                   prep.dm, args.tile_size)
     begin_workspace(work)
     started = now_iso()
     info = tiled.simulate_tiles(prep, work, args.tile_size, runner_for(args), report)

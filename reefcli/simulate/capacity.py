@@ -201,11 +201,18 @@ def check_start(count: int, source: str, max_individuals: int | None, dm) -> Non
                     f"fewer, or raise --max-individuals if the machine has the memory")
 
 
-def check_capacity(estimate: Estimate, max_individuals: int | None, dm) -> None:
-    """Refuse a run whose peak population is over the limit, saying what to do instead."""
+def check_capacity(estimate: Estimate, max_individuals: int | None, dm,
+                   tile_m: float | None = None) -> None:
+    """Refuse a run whose peak population (of one tile, for a tiled build of tiles
+    ``tile_m`` across) is over the limit, saying what to do instead."""
     limit = limit_for(dm, max_individuals)
     if estimate.peak <= limit:
         return
+    if tile_m is not None:
+        raise ReefError(
+            f"one tile of {tile_m:g} m would grow to about {estimate.peak:,} individuals and "
+            f"need about {estimate.memory_bytes / 2**30:,.1f} GiB; the limit is {limit:,}: "
+            f"give a smaller --tile-size (at least 256 m)")
     rows, cols = dm.depth.shape
     source = ("--max-individuals" if max_individuals is not None
               else "what fits in half of this machine's memory")
@@ -215,4 +222,6 @@ def check_capacity(estimate: Estimate, max_individuals: int | None, dm) -> None:
         f"ha wet area) and need about {estimate.memory_bytes / 2**30:,.1f} GiB; the limit is "
         f"{limit:,} ({source}). Build a part of the map with --region X0,Y0,X1,Y1 (the map "
         f"is {cols * dm.pixel_size:,.0f} m x {rows * dm.pixel_size:,.0f} m), run fewer "
-        f"--steps, or raise --max-individuals if the machine has the memory")
+        f"--steps, build it in tiles on a cluster (reefcli build --tile-size 256 "
+        f"--scheduler tcp://HOST:PORT, docs/cluster.md), or raise --max-individuals if the "
+        f"machine has the memory")
