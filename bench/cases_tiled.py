@@ -71,25 +71,27 @@ def tiled_1km2(quick: bool) -> dict:
     ws = Workspace(root / "reef2")
     entry = ws.manifest()["stages"]["simulate"]
     tiles = entry["tiled"]["tiles"]
+    counts = [h["count"] for h in entry["tiled"]["history"]]
+    # the client's serial part of the simulate stage: the wave sweep and the pilot estimate
+    from reefcli.builder.run import _simulate_args
+    from reefcli.builder.tiled import Prepared
+
+    t = time.perf_counter()
+    prep = Prepared(_simulate_args(BuildArgs(out=root / "reef2", depth=depth, site="fringing",
+                                             count=count, steps=steps), root / "reef2"))
+    prep.estimate()
+    client_s = time.perf_counter() - t
+    cells = prep.env.depth.size
     # the tile with the most individuals: the slowest of the per-tile tasks
     name = max(tiles, key=lambda n: tiles[n]["individuals"])
     t = time.perf_counter()
-    build_tile(tile_workspace(root / "reef2", name), root / "package" / name,
-               BuildArgs(out=root / "reef2", depth=depth, views=False))
+    stages = build_tile(tile_workspace(root / "reef2", name), root / "package" / name,
+                        BuildArgs(out=root / "reef2", depth=depth, views=False))
     tile_s = time.perf_counter() - t
     individuals = runs[2]["individuals"]
-    per_tile = individuals / len(tiles)
-    sim_tile_step = sim1 / (len(tiles) * steps)  # one worker: every tile-step in turn
-    sync = max(0.0, (sim2 - sim1 / 2) / steps)  # per step, on top of perfect halving
-    table = {}
-    whole_tiles = math.ceil(WHOLE_REEF / per_tile)
-    for workers in WORKERS:
-        rounds = math.ceil(whole_tiles / workers)
-        sim_s = 100 * (rounds * sim_tile_step + sync)
-        build_s = rounds * tile_s  # the largest tile's time for every tile: an upper bound
-        table[workers] = {"tiles": whole_tiles, "simulate_s": sim_s, "tiles_s": build_s,
-                          "total_s": sim_s + build_s,
-                          "worker_memory_mb": max(runs[2]["worker_peak_mb"], 0.0)}
+    table = _extrapolate(sim1 - client_s, sim2 - client_s, steps, counts, client_s / cells,
+                         tile_s / tiles[name]["individuals"], runs[2]["worker_peak_mb"],
+                         individuals / (cells * 0.25 * 0.25))
     return {"map": f"{size}x{size} at 0.25 m", "steps": steps, "tiles": len(tiles),
             "individuals": individuals,
             "simulate_1_worker_s": sim1, "simulate_2_workers_s": sim2,
@@ -97,5 +99,39 @@ def tiled_1km2(quick: bool) -> dict:
             "worker_peak_mb": {1: runs[1]["worker_peak_mb"], 2: runs[2]["worker_peak_mb"]},
             "client_setup_s": {w: runs[w]["seconds"] - runs[w]["stages"]["simulate"]
                                for w in runs},
-            "one_tile_build_s": tile_s, "one_tile_individuals": tiles[name]["individuals"],
+            "client_serial_s": client_s,
+            "scaling_efficiency_workers_only": (sim1 - client_s) / (2 * (sim2 - client_s)),
+            "one_tile_build_s": tile_s, "one_tile_stages_s": {
+                k: v["seconds"] for k, v in stages.items()},
+            "one_tile_individuals": tiles[name]["individuals"],
             "client_peak_mb": peak_rss_mb(), "whole_reef": table}
+
+
+def _extrapolate(work1, work2, steps, counts, client_per_cell, build_per_individual,
+                 worker_mb, density) -> dict:
+    """Time and memory per worker of a whole reef, from this run's measured costs.
+
+    Assumes: the simulation's work per individual-step is this run's (one worker), the
+    population grows over the steps as here, scaled to WHOLE_REEF at the end, and is spread
+    over as many 256 m tiles as this density gives; each step costs the workers' share plus
+    this run's per-step overhead (what two workers took beyond half of one); the per-tile
+    stages cost this run's largest tile per individual, spread evenly over the workers
+    (tiles are many more than workers); the client's serial part (the wave sweep and the
+    pilot estimate) grows with the cells; a worker holds one 256 m tile as here."""
+    individual_steps = sum(counts)
+    per_individual_step = work1 / individual_steps
+    overhead = max(0.0, (work2 - work1 / 2) / steps)
+    whole_steps = individual_steps / counts[-1] * WHOLE_REEF * (100 / steps)
+    cells = WHOLE_REEF / density / (0.25 * 0.25)
+    out = {"assumed": {"per_individual_step_s": per_individual_step,
+                       "per_step_overhead_s": overhead,
+                       "build_per_individual_s": build_per_individual,
+                       "client_per_cell_s": client_per_cell, "cells": cells,
+                       "tiles": math.ceil(cells / (TILE_M / 0.25) ** 2)}}
+    for w in WORKERS:
+        sim = per_individual_step * whole_steps / w + 100 * overhead
+        build = build_per_individual * WHOLE_REEF / w
+        client = client_per_cell * cells
+        out[w] = {"simulate_s": sim, "tiles_s": build, "client_s": client,
+                  "total_s": sim + build + client, "worker_memory_mb": worker_mb}
+    return out

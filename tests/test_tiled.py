@@ -201,3 +201,25 @@ def test_a_failing_tile_is_named(tiled_inputs, serial_build, tmp_path):
     result = _build(tiled_inputs, out)
     assert result.exit_code == 2
     assert "tile t000_001: " in result.output and "porites_lobata.yaml" in result.output
+
+
+def test_nothing_changed_reruns_nothing(tiled_inputs, serial_build):
+    """Last in this file: it builds the shared serial build again, in place."""
+    import json
+
+    before = _digest(serial_build / "package")
+    result = _build(tiled_inputs, serial_build, "--json")
+    assert result.exit_code == 0, result.output
+    data = json.loads(result.stdout)
+    assert data["nothing_changed"], data["stages"]
+    assert _digest(serial_build / "package") == before
+
+
+def test_commands_name_a_tiled_workspace(serial_build):
+    from typer.testing import CliRunner
+
+    from reefcli.cli.app import app
+
+    result = CliRunner().invoke(app, ["decode", str(serial_build)])
+    assert result.exit_code == 2
+    assert "a tiled workspace, whose tiles are workspaces of their own" in result.output

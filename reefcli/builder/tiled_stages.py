@@ -154,16 +154,25 @@ def _clear_untiled(package: Path) -> None:
 
 def package(args, work: Path, report):
     from reefcli.builder.run import _Step
+    from reefcli.io.hashing import sha256_json
+    from reefcli.package import layout
     from reefcli.package.tiled_root import write_tiled_root
     from reefcli.package.validate import validate
 
     ws = Workspace(work)
     found = _tiles(ws)
     target = _package_dir(args, work)
-    _remove_stale(target / "tiles", set(found))
     entry = ws.manifest()["stages"]["simulate"]
     info = {"tiles": len(found), "tile_m": entry["tiled"]["tile_m"],
             "individuals": entry["tiled"]["individuals"]}
+    key = sha256_json({"tiles": found, "info": info, "packages": {
+        n: Workspace(tiled.tile_workspace(work, n)).manifest().get("stages", {})
+        .get("package", {}).get("build_key") for n in sorted(found)}})
+    before = ws.manifest().get("stages", {}).get("package") or {}
+    if not args.force and before.get("build_key") == key and \
+            (target / layout.ROOT_LAYER).is_file():
+        return _Step("package")
+    _remove_stale(target / "tiles", set(found))
     write_tiled_root(target, found, info)
     problems, validators = validate(target)
     errors = [p for p in problems if p.severity == "error"]
@@ -171,6 +180,7 @@ def package(args, work: Path, report):
         raise ReefError(f"{target}: the package fails validation with {len(errors)} errors; "
                         f"the first: {errors[0].line()}")
     ws.record("package", {"finished": now_iso(), "outputs": {"package": str(target)},
-                          "stats": info, "validation": {"validators": len(validators),
-                                                        "warnings": len(problems)}})
+                          "build_key": key, "stats": info,
+                          "validation": {"validators": len(validators),
+                                         "warnings": len(problems)}})
     return _Step("package", ran=True)

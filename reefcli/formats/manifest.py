@@ -105,7 +105,13 @@ class Workspace:
         does not describe."""
         if not self.root.is_dir():
             raise ReefError(f"{self.root}: no such workspace folder")
-        entry = self.manifest().get("stages", {}).get(stage)
+        stages = self.manifest().get("stages", {})
+        entry = stages.get(stage)
+        tiled = isinstance(stages.get("simulate"), dict) and "tiled" in stages["simulate"]
+        if tiled:
+            raise ReefError(f"{self.root}: a tiled workspace, whose tiles are workspaces of "
+                            f"their own: give one of them, {self.root}/tiles/<tile> "
+                            f"(docs/cluster.md)")
         if entry is None:
             raise ReefError(f"{self.root}: stage {stage!r} has not run in this workspace "
                             f"(run `reefcli {stage}` first)")
