@@ -17,7 +17,7 @@ from reefcli.errors import ReefError
 from reefcli.formats.manifest import Workspace
 
 # Fields that say where to write or how hard to work, not what reef to build.
-_NOT_RECORDED = ("out", "jobs", "force", "until")
+_NOT_RECORDED = ("out", "jobs", "force", "until", "scheduler")
 _PATHS = ("depth", "species", "grammars", "package", "usdz", "initial")
 
 

@@ -317,6 +317,9 @@ def _tiled_names(args: BuildArgs, work: Path, names: list[str], report) -> list[
                         f"one machine), so the build runs here; give --tile-size to tile it")
         return names
     args.tile_size = tile_m
+    if args.views:
+        report.info("a tiled build writes no thumbnails: render a tile's views with "
+                    "`reefcli render WORK/tiles/<tile> --view NAME`")
     out = [*names[:names.index("simulate")], "simulate", "tiles", "package"]
     if args.until is not None:
         last = {"decode": "tiles", "bake": "tiles", "thumbnails": "tiles"}.get(args.until,

@@ -51,7 +51,7 @@ class Prepared:
 
     def __init__(self, sim_args):
         from reefcli.ecology.environment import MapFields, wave_field
-        from reefcli.simulate.capacity import check_cells, check_start
+        from reefcli.simulate.capacity import check_cells
         from reefcli.simulate.depth_input import read_depth
         from reefcli.simulate.initial import initial_rows
         from reefcli.site import resolve_site
@@ -68,8 +68,8 @@ class Prepared:
         self.env = MapFields(depth, height, self.dm.pixel_size, self.site, self.species)
         self.start = sim_args.count if sim_args.initial is None else \
             initial_rows(sim_args.initial)
-        check_start(self.start, "--count" if sim_args.initial is None else
-                    f"--initial {sim_args.initial}", sim_args.max_individuals, self.dm)
+        self.start_source = "--count" if sim_args.initial is None else \
+            f"--initial {sim_args.initial}"
 
     def estimate(self):
         from reefcli.simulate.capacity import estimate_population

@@ -5,6 +5,7 @@ package's root. One runner serves them all; ``close_runner`` ends it with the bu
 from __future__ import annotations
 
 import contextlib
+import math
 import shutil
 from pathlib import Path
 
@@ -48,7 +49,7 @@ def simulate(args, work: Path, report):
     from reefcli.builder.run import _simulate_args, _Step, _unchanged
     from reefcli.formats.lock import begin_workspace
     from reefcli.formats.root_layer import write_root_layer
-    from reefcli.simulate.capacity import check_capacity
+    from reefcli.simulate.capacity import check_capacity, check_start
 
     ws = Workspace(work)
     sim_args = _simulate_args(args, work)
@@ -59,6 +60,9 @@ def simulate(args, work: Path, report):
     if known and _unchanged(ws, "simulate", key, args.force, *outputs):
         return step
     prep = tiled.prepared(sim_args)
+    share = min(1.0, (args.tile_size / prep.dm.pixel_size) ** 2 / max(prep.dm.depth.size, 1))
+    check_start(math.ceil(prep.start * share), prep.start_source, sim_args.max_individuals,
+                prep.dm, args.tile_size)
     estimate = prep.estimate()
     check_capacity(_per_tile(estimate, prep, args.tile_size), sim_args.max_individuals,
                    prep.dm, args.tile_size)

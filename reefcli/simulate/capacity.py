@@ -188,12 +188,24 @@ def check_cells(dm, path) -> None:
         f"or a coarser --pixel-size")
 
 
-def check_start(count: int, source: str, max_individuals: int | None, dm) -> None:
-    """Refuse a start population over the limit before the pilot run allocates it."""
-    limit = limit_for(dm, max_individuals)
+def tile_cells(dm, tile_m: float) -> int:
+    """Cells of one tile (at most the map's)."""
+    return min(round(tile_m / dm.pixel_size) ** 2, dm.depth.size)
+
+
+def check_start(count: int, source: str, max_individuals: int | None, dm,
+                tile_m: float | None = None) -> None:
+    """Refuse a start population (of one tile ``tile_m`` across, for a tiled build) over
+    the limit before the pilot run allocates it."""
+    cells = dm.depth.size if tile_m is None else tile_cells(dm, tile_m)
+    limit = default_max_individuals(cells) if max_individuals is None else max_individuals
     if count <= limit:
         return
-    need = memory_bytes(dm.depth.size, count)
+    need = memory_bytes(cells, count)
+    if tile_m is not None:
+        raise ReefError(f"{source}: about {count:,} individuals to start from in one tile of "
+                        f"{tile_m:g} m would need about {need / 2**30:,.1f} GiB; the limit "
+                        f"is {limit:,}: give a smaller --tile-size (at least 256 m)")
     what = ("--max-individuals" if max_individuals is not None
             else "what fits in half of this machine's memory")
     raise ReefError(f"{source}: {count:,} individuals to start from would need about "
@@ -205,7 +217,9 @@ def check_capacity(estimate: Estimate, max_individuals: int | None, dm,
                    tile_m: float | None = None) -> None:
     """Refuse a run whose peak population (of one tile, for a tiled build of tiles
     ``tile_m`` across) is over the limit, saying what to do instead."""
-    limit = limit_for(dm, max_individuals)
+    limit = limit_for(dm, max_individuals) if tile_m is None else (
+        default_max_individuals(tile_cells(dm, tile_m)) if max_individuals is None
+        else max_individuals)
     if estimate.peak <= limit:
         return
     if tile_m is not None:

@@ -341,9 +341,7 @@ def phase_b(model: Model, tile: Tile, env: TileEnv, a: PhaseA, pieces: list[Phas
     extent, origin = _area(model, tile, model.strip_m)
     if len(idx):
         rsp = residents.species.astype(np.int64)
-        from reefcli.simulate.kernels import settle
-
-        free = settle(x[idx], y[idx], r0, t.layer[csp[idx]], rank[idx], residents.x,
+        free = kernels.settle(x[idx], y[idx], r0, t.layer[csp[idx]], rank[idx], residents.x,
                       residents.y, residents.radius, t.layer[rsp], extent, origin,
                       max(1e-3, 4.0 * float(t.recruit_radius.max())),
                       model.rules.overlap_allowed)
