@@ -49,13 +49,31 @@ class DaskRunner:
     def __init__(self, client):
         self.client = client
         self.token = uuid.uuid4().hex[:12]
+        self.homes: dict[str, str] = {}  # tile name -> the worker its tasks prefer
+
+    def place(self, weights: dict[str, float]) -> None:
+        """Spread the tiles over the workers by their weight (wet cells), heaviest first
+        onto the least loaded worker: a step ends when its slowest worker does, and Dask
+        alone would keep each tile where its first task happened to run. A preference, not
+        a rule: a tile whose worker is lost runs on another."""
+        workers = sorted(self.client.scheduler_info().get("workers", {}))
+        if not workers:
+            return
+        load = dict.fromkeys(workers, 0.0)
+        for name in sorted(weights, key=lambda n: (-weights[n], n)):
+            w = min(workers, key=lambda a: (load[a], a))
+            self.homes[name] = w
+            load[w] += weights[name]
 
     @property
     def workers(self) -> int:
         return max(1, len(self.client.scheduler_info().get("workers", {})))
 
-    def submit(self, key: str, fn, *args):
-        return self.client.submit(fn, *args, key=f"reefcli-{self.token}-{key}", pure=False)
+    def submit(self, key: str, fn, *args, tile: str | None = None):
+        home = self.homes.get(tile) if tile is not None else None
+        return self.client.submit(fn, *args, key=f"reefcli-{self.token}-{key}", pure=False,
+                                  workers=[home] if home else None,
+                                  allow_other_workers=True if home else False)
 
     def gather(self, handles: list) -> list:
         return self.client.gather(handles)

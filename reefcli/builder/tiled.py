@@ -94,13 +94,17 @@ def simulate_tiles(prep: Prepared, work: Path, tile_m: float, runner, report) ->
     tiled.check_tiling(model)
     margin = math.ceil(model.strip_m / px) + 1
     fields = write_fields(work, env)
+    weights = {t.name: float(np.count_nonzero(env.wet[t.rows, t.cols])) for t in tiling.tiles()}
+    if hasattr(runner, "place"):
+        runner.place(weights)
     envs, crops = {}, {}
     for t in tiling.tiles():
         rows, cols = _with_margin(t, margin, env.depth.shape)
         made = runner.submit(f"environment-{t.name}", tiled.in_tile, t.name, tile_environment,
-                             fields, (rows, cols), t, px, prep.site, prep.species)
-        envs[t.name] = runner.submit(f"tile-env-{t.name}", _pick, made, 0)
-        crops[t.name] = runner.submit(f"tile-channels-{t.name}", _pick, made, 1)
+                             fields, (rows, cols), t, px, prep.site, prep.species,
+                             tile=t.name)
+        envs[t.name] = runner.submit(f"tile-env-{t.name}", _pick, made, 0, tile=t.name)
+        crops[t.name] = runner.submit(f"tile-channels-{t.name}", _pick, made, 1, tile=t.name)
     if a.initial is not None:
         from reefcli.simulate.initial import check_table, read_initial
 
@@ -117,7 +121,8 @@ def simulate_tiles(prep: Prepared, work: Path, tile_m: float, runner, report) ->
             history.append(stats)
             advance(f"step {stats.step + 1}/{a.steps}: {stats.count:,} individuals")
 
-        pops = tiled.run_tiled(model, envs, start, a.steps, runner, wet_m2, on_step)
+        pops = tiled.run_tiled(model, envs, start, a.steps, runner, wet_m2, on_step,
+                               weights)
     seconds = time.perf_counter() - t0
     ids = table.ids
     inputs = TileInputs(prep.loaded, prep.site, tuple(prep.dm.origin_m),
@@ -126,7 +131,7 @@ def simulate_tiles(prep: Prepared, work: Path, tile_m: float, runner, report) ->
     for t in tiling.tiles():
         written.append(runner.submit(
             f"write-{t.name}", tiled.in_tile, t.name, write_tile,
-            tile_workspace(work, t.name), t, pops[t.name], crops[t.name], inputs))
+            tile_workspace(work, t.name), t, pops[t.name], crops[t.name], inputs, tile=t.name))
     tiles = dict(zip([t.name for t in tiling.tiles()], runner.gather(written), strict=True))
     from reefcli.simulate.run import history_figures
 

@@ -27,7 +27,7 @@ class Serial:
 
     workers = 1
 
-    def submit(self, key: str, fn, *args):
+    def submit(self, key: str, fn, *args, tile: str | None = None):
         return fn(*args)
 
     def gather(self, handles: list) -> list:
@@ -75,49 +75,57 @@ def _first(pair):
 
 
 def run_tiled(model: phases.Model, envs: dict, start: dict, steps: int, runner,
-              wet_m2: float, on_step: Callable[[StepStats], None] | None = None) -> dict:
+              wet_m2: float, on_step: Callable[[StepStats], None] | None = None,
+              weights: dict[str, float] | None = None) -> dict:
     """Populations per tile name after ``steps`` (runner handles; gather them).
 
     ``envs``: tile name -> TileEnv (or a runner handle to one); ``start``: either
     {"counts": individuals per block} for the random spread or {"table": rows} for a
-    hand-placed one."""
+    hand-placed one; ``weights``: tile name -> its expected work (wet cells), to spread the
+    tiles evenly over a cluster's workers."""
     check_tiling(model)
     tiles = model.tiling.tiles()
+    if hasattr(runner, "place"):
+        runner.place(weights or {t.name: 1.0 for t in tiles})
     around = {t.name: model.tiling.neighbours(t) for t in tiles}
-    sub = runner.submit
+
+    def sub(tile, key, fn, *args):  # a task on ``tile``'s data, run where it lives
+        return runner.submit(key, fn, *args, tile=tile)
+
     own = {}
     if "table" in start:
         for t in tiles:
-            own[t.name] = sub(f"placed-{t.name}", in_tile, t.name, spread.placed, model, t,
-                              envs[t.name], start["table"])
+            own[t.name] = sub(t.name, f"placed-{t.name}", in_tile, t.name, spread.placed,
+                              model, t, envs[t.name], start["table"])
     else:
-        drawn = {t.name: sub(f"spread-{t.name}", in_tile, t.name, spread.spread, model, t,
-                             envs[t.name], start["counts"]) for t in tiles}
+        drawn = {t.name: sub(t.name, f"spread-{t.name}", in_tile, t.name, spread.spread,
+                             model, t, envs[t.name], start["counts"]) for t in tiles}
         for t in tiles:
-            pieces = [sub(f"spread-piece-{n.name}-{t.name}", _spread_piece, model,
+            pieces = [sub(n.name, f"spread-piece-{n.name}-{t.name}", _spread_piece, model,
                           drawn[n.name], t) for n in around[t.name]]
-            own[t.name] = sub(f"settle-{t.name}", in_tile, t.name, spread.settle_guests, model,
-                              t, envs[t.name], [drawn[t.name], *pieces])
+            own[t.name] = sub(t.name, f"settle-{t.name}", in_tile, t.name,
+                              spread.settle_guests, model, t, envs[t.name],
+                              [drawn[t.name], *pieces])
         del drawn
     pending = None
     for step in range(steps):
-        strips = {t.name: {n.name: sub(f"strip-{step}-{t.name}-{n.name}", phases.b_piece,
-                                       model, own[t.name], n) for n in around[t.name]}
-                  for t in tiles}
-        a = {t.name: sub(f"a-{step}-{t.name}", in_tile, t.name, _phase_a, model, t,
+        strips = {t.name: {n.name: sub(t.name, f"strip-{step}-{t.name}-{n.name}",
+                                       phases.b_piece, model, own[t.name], n)
+                           for n in around[t.name]} for t in tiles}
+        a = {t.name: sub(t.name, f"a-{step}-{t.name}", in_tile, t.name, _phase_a, model, t,
                          envs[t.name], own[t.name],
                          [strips[n.name][t.name] for n in around[t.name]], step)
              for t in tiles}
-        pieces = {t.name: {n.name: sub(f"a-piece-{step}-{t.name}-{n.name}", phases.a_piece,
-                                       model, a[t.name], n) for n in around[t.name]}
-                  for t in tiles}
-        b = {t.name: sub(f"b-{step}-{t.name}", in_tile, t.name, phases.phase_b, model, t,
-                         envs[t.name], a[t.name],
+        pieces = {t.name: {n.name: sub(t.name, f"a-piece-{step}-{t.name}-{n.name}",
+                                       phases.a_piece, model, a[t.name], n)
+                           for n in around[t.name]} for t in tiles}
+        b = {t.name: sub(t.name, f"b-{step}-{t.name}", in_tile, t.name, phases.phase_b, model,
+                         t, envs[t.name], a[t.name],
                          [pieces[n.name][t.name] for n in around[t.name]], step)
              for t in tiles}
-        figures = [sub(f"figures-{step}-{t.name}", _step_figures, model, a[t.name],
+        figures = [sub(t.name, f"figures-{step}-{t.name}", _step_figures, model, a[t.name],
                        b[t.name]) for t in tiles]
-        own = {t.name: sub(f"own-{step}-{t.name}", _first, b[t.name]) for t in tiles}
+        own = {t.name: sub(t.name, f"own-{step}-{t.name}", _first, b[t.name]) for t in tiles}
         del strips, a, pieces, b
         if pending is not None:  # the previous step's figures, while this one runs
             _report(*pending, runner, wet_m2, on_step)
