@@ -59,8 +59,18 @@ def _spread_piece(model, drawn: Population, target: Tile) -> Population:
     return drawn.select(wanted)
 
 
-def _phase_a(model, tile, env, own, strips, step):
-    return phases.phase_a(model, tile, env, own, phases.join(strips), step)
+def _cut(piece, model, data, targets: list[Tile]) -> dict:
+    """``piece(model, data, target)`` for every target, by name."""
+    return {t.name: piece(model, data, t) for t in targets}
+
+
+def _phase_a(model, tile, env, own, strips: list[dict], step):
+    return phases.phase_a(model, tile, env, own, phases.join([s[tile.name] for s in strips]),
+                          step)
+
+
+def _phase_b(model, tile, env, a, pieces: list[dict], step):
+    return phases.phase_b(model, tile, env, a, [p[tile.name] for p in pieces], step)
 
 
 def _step_figures(model, a: phases.PhaseA, b) -> dict:
@@ -109,19 +119,19 @@ def run_tiled(model: phases.Model, envs: dict, start: dict, steps: int, runner,
         del drawn
     pending = None
     for step in range(steps):
-        strips = {t.name: {n.name: sub(t.name, f"strip-{step}-{t.name}-{n.name}",
-                                       phases.b_piece, model, own[t.name], n)
-                           for n in around[t.name]} for t in tiles}
+        # One task cuts a tile's pieces for all its neighbours; each neighbour reads the
+        # (small) dict and takes its own: fewer tasks per step than a task per piece.
+        strips = {t.name: sub(t.name, f"strips-{step}-{t.name}", _cut, phases.b_piece, model,
+                              own[t.name], around[t.name]) for t in tiles}
         a = {t.name: sub(t.name, f"a-{step}-{t.name}", in_tile, t.name, _phase_a, model, t,
                          envs[t.name], own[t.name],
-                         [strips[n.name][t.name] for n in around[t.name]], step)
+                         [strips[n.name] for n in around[t.name]], step)
              for t in tiles}
-        pieces = {t.name: {n.name: sub(t.name, f"a-piece-{step}-{t.name}-{n.name}",
-                                       phases.a_piece, model, a[t.name], n)
-                           for n in around[t.name]} for t in tiles}
-        b = {t.name: sub(t.name, f"b-{step}-{t.name}", in_tile, t.name, phases.phase_b, model,
-                         t, envs[t.name], a[t.name],
-                         [pieces[n.name][t.name] for n in around[t.name]], step)
+        pieces = {t.name: sub(t.name, f"pieces-{step}-{t.name}", _cut, phases.a_piece, model,
+                              a[t.name], around[t.name]) for t in tiles}
+        b = {t.name: sub(t.name, f"b-{step}-{t.name}", in_tile, t.name, _phase_b, model, t,
+                         envs[t.name], a[t.name], [pieces[n.name] for n in around[t.name]],
+                         step)
              for t in tiles}
         figures = [sub(t.name, f"figures-{step}-{t.name}", _step_figures, model, a[t.name],
                        b[t.name]) for t in tiles]
