@@ -285,22 +285,15 @@ def _package(args: BuildArgs, work: Path, report) -> _Step:
     step = _Step("package")
     if _unchanged(ws, "package", key, args.force, target):
         return step
-    from reefcli.package.validate import validate
 
     package = stage("package")
     pargs = package.Args(work=work, out=None if args.usdz else target, usdz=args.usdz)
     data = package.run(pargs, report).data
-    problems, validators = validate(target)
-    errors = [p for p in problems if p.severity == "error"]
-    if errors:
-        raise ReefError(f"{target}: the package fails validation with {len(errors)} errors; "
-                        f"the first: {errors[0].line()}")
     ws.record("package", {"finished": now_iso(), "outputs": {"package": str(target)},
                           "build_key": key, "stats": {
                               k: data[k] for k in ("bytes", "prototypes", "triangles",
                                                    "tip_instances", "individuals")},
-                          "validation": {"validators": len(validators),
-                                         "warnings": len(problems)}})
+                          "validation": validated(target)})
     step.ran = True
     return step
 
@@ -347,6 +340,18 @@ def _tiled_package(args, work, report):
     from reefcli.builder import tiled_stages
 
     return tiled_stages.package(args, work, report)
+
+
+def validated(target: Path) -> dict:
+    """Validate a written package: its figures for the manifest, or the first error."""
+    from reefcli.package.validate import validate
+
+    problems, validators = validate(target)
+    errors = [p for p in problems if p.severity == "error"]
+    if errors:
+        raise ReefError(f"{target}: the package fails validation with {len(errors)} errors; "
+                        f"the first: {errors[0].line()}")
+    return {"validators": len(validators), "warnings": len(problems)}
 
 
 STEPS = {"terrain": _terrain, "simulate": _simulate_or_tiles, "decode": _decode, "bake": _bake,

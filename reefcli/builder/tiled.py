@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 
 from reefcli.errors import ReefError
-from reefcli.formats.manifest import Workspace, file_record, now_iso
+from reefcli.formats.manifest import Workspace, now_iso
 from reefcli.simulate.tiling import BLOCK_CELLS, MIN_TILE_M
 
 TILES = "tiles"
@@ -79,7 +79,8 @@ class Prepared:
                                    self.start, None)
 
 
-def simulate_tiles(prep: Prepared, work: Path, tile_m: float, runner, report) -> dict:
+def simulate_tiles(prep: Prepared, work: Path, tile_m: float, runner, report,
+                   depth_record: dict) -> dict:
     """Steps 1-2 and the tiles' simulate workspaces; returns the main entry's tiles table."""
     from reefcli.simulate import phases, tiled
     from reefcli.simulate.species_table import SpeciesTable
@@ -126,7 +127,7 @@ def simulate_tiles(prep: Prepared, work: Path, tile_m: float, runner, report) ->
     seconds = time.perf_counter() - t0
     ids = table.ids
     inputs = TileInputs(prep.loaded, prep.site, tuple(prep.dm.origin_m),
-                        file_record(a.depth), a.steps, a.count, a.seed)
+                        depth_record, a.steps, a.count, a.seed)
     written = []
     for t in tiling.tiles():
         written.append(runner.submit(

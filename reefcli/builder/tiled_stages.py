@@ -10,7 +10,6 @@ import shutil
 from pathlib import Path
 
 from reefcli.builder import tiled
-from reefcli.errors import ReefError
 from reefcli.formats.manifest import Workspace, now_iso
 
 _OPEN: dict[str, object] = {}  # the build's runner and the context that closes it
@@ -68,16 +67,19 @@ def simulate(args, work: Path, report):
                    prep.dm, args.tile_size)
     begin_workspace(work)
     started = now_iso()
-    info = tiled.simulate_tiles(prep, work, args.tile_size, runner_for(args), report)
+    from reefcli.formats.manifest import file_record
+
+    depth_record = file_record(sim_args.depth)
+    info = tiled.simulate_tiles(prep, work, args.tile_size, runner_for(args), report,
+                                depth_record)
     _remove_stale(Path(work) / tiled.TILES, set(info["tiles"]))
     for path, sp in prep.loaded:
         ws.copy_input(path, "species", f"{sp.id}.yaml")
-    from reefcli.formats.manifest import file_record
     from reefcli.version import __version__
 
     ws.record("simulate", {
         "tool_version": __version__, "started": started, "finished": now_iso(),
-        "inputs": {"depth": file_record(sim_args.depth),
+        "inputs": {"depth": depth_record,
                    "species": {sp.id: file_record(p) for p, sp in prep.loaded}},
         "parameters": {"steps": sim_args.steps, "count": sim_args.count,
                        "pixel_size_m": prep.dm.pixel_size, "origin_m": list(prep.dm.origin_m),
@@ -157,11 +159,10 @@ def _clear_untiled(package: Path) -> None:
 
 
 def package(args, work: Path, report):
-    from reefcli.builder.run import _Step
+    from reefcli.builder.run import _Step, _unchanged, validated
     from reefcli.io.hashing import sha256_json
     from reefcli.package import layout
     from reefcli.package.tiled_root import write_tiled_root
-    from reefcli.package.validate import validate
 
     ws = Workspace(work)
     found = _tiles(ws)
@@ -172,19 +173,10 @@ def package(args, work: Path, report):
     key = sha256_json({"tiles": found, "info": info, "packages": {
         n: Workspace(tiled.tile_workspace(work, n)).manifest().get("stages", {})
         .get("package", {}).get("build_key") for n in sorted(found)}})
-    before = ws.manifest().get("stages", {}).get("package") or {}
-    if not args.force and before.get("build_key") == key and \
-            (target / layout.ROOT_LAYER).is_file():
+    if _unchanged(ws, "package", key, args.force, target / layout.ROOT_LAYER):
         return _Step("package")
     _remove_stale(target / "tiles", set(found))
     write_tiled_root(target, found, info)
-    problems, validators = validate(target)
-    errors = [p for p in problems if p.severity == "error"]
-    if errors:
-        raise ReefError(f"{target}: the package fails validation with {len(errors)} errors; "
-                        f"the first: {errors[0].line()}")
     ws.record("package", {"finished": now_iso(), "outputs": {"package": str(target)},
-                          "build_key": key, "stats": info,
-                          "validation": {"validators": len(validators),
-                                         "warnings": len(problems)}})
+                          "build_key": key, "stats": info, "validation": validated(target)})
     return _Step("package", ran=True)
