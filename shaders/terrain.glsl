@@ -7,11 +7,14 @@
 
 uniform sampler2D u_depth;  // r: depth in metres (positive down; dry cells hold -0.5)
 uniform vec2 u_map_size;    // metres across x and y
+uniform vec2 u_map_corner;  // where the texture's corner lies (a tile's margin: -1 cell)
 uniform vec2 u_texel;       // 1 / (columns, rows)
 
 // The seabed height z = -depth at map position xy, bilinear between cell centres (as
 // reefcli.simulate.tables.seabed_z does for the population's z).
-float seabed_z(vec2 xy) { return -textureLod(u_depth, xy / u_map_size, 0.0).r; }
+float seabed_z(vec2 xy) {
+    return -textureLod(u_depth, (xy - u_map_corner) / u_map_size, 0.0).r;
+}
 
 #if defined(VERTEX_SHADER)
 in vec2 in_xy;      // patch corner
@@ -142,8 +145,9 @@ void main() {
     float depth = -te_pos.z;
     // Sand settles on flat ground, rubble collects on gentle slopes of the reef front and at
     // mid depth below the crest, bare rock shows where it is steep.
-    float grain = fbm(xy * 0.7);
-    float fine = value_noise(xy * 9.0);
+    vec2 reef_xy = xy + u_origin.xy;  // the grain continues across tiles
+    float grain = fbm(reef_xy * 0.7);
+    float fine = value_noise(reef_xy * 9.0);
     float rubble = smoothstep(0.06, 0.2, slope + 0.15 * (grain - 0.5))
                    * (0.6 + 0.4 * smoothstep(3.0, 12.0, depth));
     float rock = smoothstep(0.28, 0.5, slope + 0.2 * (grain - 0.5));

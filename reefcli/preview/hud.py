@@ -19,6 +19,7 @@ def hud_numbers(session) -> dict:
         "batches_culled": s.get("batches_culled", 0),
         "tip_instances_per_lod": s.get("tip_instances_per_lod", []),
         "impostors_drawn": s.get("impostors_drawn", 0),
+        "tiles": s.get("tiles"),  # a tiled workspace: drawn, loaded, read so far, total
         "camera": {**rig.view(), "depth_m": round(rig.depth_m, 4)},
         "view": session.view_name,
         "detail": "moving" if session.last_moving else "full",

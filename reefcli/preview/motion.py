@@ -39,14 +39,14 @@ class PreviewMotion:
         self.error: str | None = None
 
     # -- the frame's side --------------------------------------------------------------------
-    def frame(self, session, camera, moving: bool):
-        """The latest MotionFrame of the reef on screen, or None while the reef is still
-        (or before the first state is ready)."""
+    def frame(self, session, baked, camera, moving: bool):
+        """The latest MotionFrame of ``baked`` (the reef on screen, or the tile the camera
+        is over, ``camera`` in its frame), or None while the reef is still (or before the
+        first state is ready)."""
         from reefcli.dynamics.motion import VIEW_RADIUS_M
 
-        if not session.toggles.dynamics:
+        if not session.toggles.dynamics or baked is None:
             return None
-        baked = session.reef.baked
         ahead = _ahead(camera, VIEW_RADIUS_M)
         with self._lock:
             self._target = max(float(session.clock), 0.0)

@@ -37,7 +37,8 @@ class Picker:
         self.environment_path = environment
         self._environment = None
 
-    def world_point(self, camera: Camera, depth: np.ndarray, xy: tuple[float, float],
+    @staticmethod
+    def world_point(camera: Camera, depth: np.ndarray, xy: tuple[float, float],
                     window: tuple[int, int]):
         """The reef point drawn at pixel ``xy`` (top-left origin) of a ``window``-sized
         window showing a frame whose depth image is ``depth`` ((H, W) window depth, row 0 at
@@ -61,6 +62,10 @@ class Picker:
         out = {"pixel": [float(xy[0]), float(xy[1])]}
         if point is None:
             return {**out, "hit": "water"}
+        return self.pick_point(point, shown, out)
+
+    def pick_point(self, point: np.ndarray, shown: np.ndarray | None, out: dict) -> dict:
+        """What lies at ``point`` (the reef's frame): an individual, or the seabed."""
         out["position"] = [round(float(v), 4) for v in point]
         inside = np.all((self.lo <= point) & (point <= self.hi), axis=1)
         if shown is not None:
@@ -124,3 +129,32 @@ class Picker:
 
                 self._environment = read_environment(path)
         return self._environment
+
+
+class TiledPicker:
+    """Picks in a frame of a tiled workspace (reefcli/render/tiled_view.py): the point under
+    the pixel, the tile that holds it, and that tile's own Picker in the tile's frame. The
+    position comes back in the reef's frame, with the tile named."""
+
+    def __init__(self, view):
+        self.view = view
+        self._pickers: dict[str, tuple[object, Picker]] = {}  # tile -> (renderer, picker)
+
+    def pick(self, camera: Camera, depth: np.ndarray, xy: tuple[float, float],
+             window: tuple[int, int], shown: np.ndarray | None = None) -> dict:
+        """``shown``: a bool per species of the reef (the tile index's order)."""
+        point = Picker.world_point(camera, depth, xy, window)
+        out = {"pixel": [float(xy[0]), float(xy[1])]}
+        if point is None:
+            return {**out, "hit": "water"}
+        tile = self.view.index.at(float(point[0]), float(point[1]))
+        renderer = self.view.renderer(tile)
+        known = self._pickers.get(tile.name)
+        if known is None or known[0] is not renderer:
+            known = (renderer, Picker(renderer.reef, renderer.base_pass.species,
+                                      tile.folder / "environment.exr"))
+            self._pickers[tile.name] = known
+        mask = None if shown is None else self.view.species_mask(renderer, shown)
+        hit = known[1].pick_point(tile.local(point), mask, out)
+        hit["position"] = [round(float(v), 4) for v in point]
+        return {**hit, "tile": tile.name}

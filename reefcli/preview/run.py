@@ -37,7 +37,21 @@ def check(args: PreviewArgs) -> tuple[tuple[int, int], list]:
 
     size = parse_size(args.size)
     work = Path(args.work)
-    if not (work / "bake" / "batches.npz").is_file():
+    from reefcli.render.tiles import TileIndex
+
+    tiles = TileIndex.of_workspace(work)
+    if tiles is not None:
+        if args.watch:
+            raise ReefError(f"--watch: {work} is a tiled workspace, which `reefcli build` "
+                            f"rebuilds tile by tile; preview one tile's workspace, "
+                            f"{work}/tiles/<tile>, to edit it live")
+        missing = [t.name for t in tiles.tiles if not (t.folder / "bake" / "batches.npz")
+                   .is_file()]
+        if missing:
+            raise ReefError(f"{work}: tile {missing[0]} of this tiled workspace is not baked "
+                            f"({len(missing)} of {len(tiles)} tiles); run `reefcli build "
+                            f"--out {work}` again")
+    elif not (work / "bake" / "batches.npz").is_file():
         raise ReefError(f"{work}: not a baked workspace (no bake/batches.npz); run "
                         f"`reefcli build --out {work}` first")
     for name in ("species", "grammars", "shaders"):

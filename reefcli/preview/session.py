@@ -71,38 +71,70 @@ class Session:
     # -- the reef ------------------------------------------------------------------------------
     def load(self) -> None:
         """Read the workspace and put the reef on the GPU (again, after a rebuild: species
-        whose geometry did not change are reused from the cache)."""
+        whose geometry did not change are reused from the cache). A tiled workspace is read
+        tile by tile as the camera comes near (reefcli/render/tiled_view.py)."""
         from reefcli.render.scene import load_reef
-        from reefcli.render.views import ensure_views
+        from reefcli.render.tiles import TileIndex
+        from reefcli.render.views import ensure_tiled_views, ensure_views
         from reefcli.terrain.depth import seabed_depth, seabed_z
 
-        self.reef = reef = load_reef(self.work)
-        self.upload()
-        self.views = ensure_views(self.work, reef)
-        bed = seabed_depth(reef.depth)
-        size = reef.pixel_size
-        self.bed = lambda x, y: float(seabed_z(bed, size, np.array([x]), np.array([y]))[0])
-        rows, cols = reef.depth.shape
-        self.extent = (0.0, 0.0, cols * size, rows * size)
+        self.tiles = TileIndex.of_workspace(self.work)
         previous = getattr(self, "filter", None)
-        self.filter = SpeciesFilter(list(reef.species))
-        if previous is not None and previous.current in reef.species:
+        if self.tiles is not None:
+            self.reef = None
+            self.upload()
+            self.views = ensure_tiled_views(self.work, self.tiles)
+            self.bed, self.extent = self.tiles.seabed_z, self.tiles.extent
+            species = list(self.tiles.species)
+        else:
+            self.reef = reef = load_reef(self.work)
+            self.upload()
+            self.views = ensure_views(self.work, reef)
+            bed = seabed_depth(reef.depth)
+            size = reef.pixel_size
+            self.bed = lambda x, y: float(seabed_z(bed, size, np.array([x]), np.array([y]))[0])
+            rows, cols = reef.depth.shape
+            self.extent = (0.0, 0.0, cols * size, rows * size)
+            species = list(reef.species)
+        self.filter = SpeciesFilter(species)
+        if previous is not None and previous.current in species:
             self.filter.set(previous.mode, previous.current)
 
     def upload(self) -> None:
         """A new Renderer for the reef (its passes on the programs as they are now), and
         the picker over its meshes."""
-        from reefcli.preview.pick import Picker
+        from reefcli.preview.pick import Picker, TiledPicker
         from reefcli.render.frame import Renderer
         from reefcli.render.geometry_store import GeometryStore
 
-        renderer = Renderer(self.ctx, self.reef, geometry_cache=self.geometry_cache,
-                            geometry_store=GeometryStore.of_workspace(self.work))
+        if self.tiles is not None:
+            from reefcli.render.tiled_view import TiledView
+
+            renderer = TiledView(self.ctx, self.tiles, geometry_cache=self.geometry_cache)
+        else:
+            renderer = Renderer(self.ctx, self.reef, geometry_cache=self.geometry_cache,
+                                geometry_store=GeometryStore.of_workspace(self.work))
         if self.renderer is not None:
             self.renderer.release()
         self.renderer = renderer
-        self.picker = Picker(self.reef, renderer.base_pass.species,
-                             self.work / "environment.exr")
+        if self.tiles is not None:
+            self.picker = TiledPicker(renderer)
+        else:
+            self.picker = Picker(self.reef, renderer.base_pass.species,
+                                 self.work / "environment.exr")
+
+    def _motion(self, camera, moving: bool):
+        """The dynamics' latest frame for this camera (None: the reef at rest), handed to
+        the renderer: of the reef, or of the tile the camera is over."""
+        if not self.toggles.dynamics:
+            motion = self.motion.frame(self, None, camera, moving)
+            return motion, (lambda: self.renderer.set_motion(None))
+        if self.tiles is None:
+            motion = self.motion.frame(self, self.reef.baked, camera, moving)
+            return motion, (lambda: self.renderer.set_motion(motion))
+        tile, r, local = self.renderer.home_tile(camera)
+        motion = self.motion.frame(self, r.reef.baked, local, moving)
+        return motion, (lambda: self.renderer.set_motion(motion, tile.name))
 
     # -- the loop ------------------------------------------------------------------------------
     def run(self, player=None) -> dict:
@@ -152,13 +184,13 @@ class Session:
         mask = self.filter.mask()
         # Nothing that the image depends on changed (the clock paused, the camera still):
         # the last image is shown again and the machine stays idle.
-        motion = self.motion.frame(self, camera, moving)
+        motion, apply_motion = self._motion(camera, moving)
         signature = (camera, window, self.clock, id(self.renderer), self.filter.describe(),
                      tuple(v for k, v in vars(t).items() if k not in ("hud", "help")),
                      id(motion))
         self.idle = signature == self._signature and not moving
         if not self.idle:
-            self.renderer.set_motion(motion)
+            apply_motion()
             frame = self.renderer.render(
                 camera, self.clock, look_for(t, moving), expand=not t.base_only,
                 tips=t.tips and not t.base_only, impostors=t.impostors, terrain=t.terrain,

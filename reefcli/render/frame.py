@@ -15,7 +15,7 @@ Stats (the `--stats` JSON): `primitives` (GL primitives-generated query over all
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, replace
+from dataclasses import replace
 
 import numpy as np
 
@@ -23,6 +23,14 @@ from reefcli.gl.context import scratch_framebuffer
 from reefcli.gl.programs import load_program
 from reefcli.render.base_pass import PLAIN_STAGES, BasePass
 from reefcli.render.camera import Camera
+from reefcli.render.frame_steps import (
+    Frame,
+    ScenePlan,
+    begin_scene,
+    finish_frame,
+    post_frame,
+    scene_stats,
+)
 from reefcli.render.look import Look
 from reefcli.render.meshes import boxes_in_frustum
 from reefcli.render.pass_frame import FrameBlock, FrameClock, FrameTargets, PassFrame
@@ -38,23 +46,16 @@ TIP_MIN_PIXELS = 1.0
 IMPOSTOR_TIP_TEXELS = 0.5
 
 
-@dataclass
-class Frame:
-    image: np.ndarray  # (H, W, 3) uint8, row 0 at the top
-    stats: dict
-    hdr: np.ndarray | None = None  # (H, W, 4) float32 linear radiance (keep_hdr=True)
-    depth: np.ndarray | None = None  # (H, W) float32 window depth in [0, 1]
-
-
 class Renderer:
     def __init__(self, ctx, reef: ReefData, *, tips: bool = True, impostors: bool = True,
                  terrain: bool = True, snow_flakes: int = SNOW_FLAKES,
                  impostor_tip_texels: float = IMPOSTOR_TIP_TEXELS,
-                 geometry_cache: dict | None = None, geometry_store=None):
+                 geometry_cache: dict | None = None, geometry_store=None, seabed=None):
         """``geometry_cache``: a dict kept by a caller that makes renderers again (the
         preview, after an edit); ``geometry_store``: a workspace's GeometryStore on disk
         (reefcli/render/geometry_store.py). Species whose base-mesh geometry is in either
-        are taken from it instead of being built again."""
+        are taken from it instead of being built again. ``seabed``: the Terrain to draw
+        instead of one of the reef's own depth map (a tile's, with its margin)."""
         self.ctx = ctx
         self.impostor_tip_texels = float(impostor_tip_texels)
         self.reef = reef
@@ -62,7 +63,8 @@ class Renderer:
         self.base_pass = BasePass(ctx, reef, geometry_cache, geometry_store)
         self.water, self.snow = WaterPass(ctx), SnowPass(ctx, snow_flakes)
         self.god_rays, self.tone_map = GodRaysPass(ctx), ToneMapPass(ctx)
-        self.terrain = Terrain(ctx, reef.depth, reef.pixel_size) if terrain else None
+        self.terrain = seabed if seabed is not None else (
+            Terrain(ctx, reef.depth, reef.pixel_size) if terrain else None)
         base = self.base_pass
         self.batch_species, self.species = base.batch_species, base.species
         self.bbox_min, self.bbox_max = base.bbox_min, base.bbox_max
@@ -202,8 +204,23 @@ class Renderer:
         look = look or Look()
         if not expand:
             look = replace(look, max_factor=1)
-        ctx = self.ctx
         targets = self._target((camera.width, camera.height))
+        plan = self.plan(camera, look, expand, base=base, tips=tips, impostors=impostors,
+                         terrain=terrain, species=species, lod_size=lod_size)
+        clock = FrameClock(self.ctx)
+        frame = PassFrame(self.ctx, camera, t, look, targets, self.block,
+                          {} if profile else None)
+        begin_scene(frame)
+        stats = self.draw_scene(frame, plan, base)
+        post_frame(frame, (self.water, self.snow, self.god_rays, self.tone_map))
+        return finish_frame(frame, clock, stats, plan.bake_ms, read_image, keep_hdr)
+
+    def plan(self, camera: Camera, look: Look, expand: bool = True, *, base=None,
+             tips: bool | None = None, impostors: bool = True, terrain: bool = True,
+             species: np.ndarray | None = None,
+             lod_size: tuple[int, int] | None = None) -> ScenePlan:
+        """What the scene passes of a frame from ``camera`` draw: the visible batches, the
+        impostor fade (the impostors they need baked now, before the frame's clock)."""
         visible = self.visible_batches(camera)
         tip_types = None
         if species is not None:
@@ -212,53 +229,42 @@ class Renderer:
             tip_types = self.tip_species_mask(species) if self.tips is not None else None
         use_impostors = (self.impostors is not None and expand and base is None
                          and impostors)
-        draw_tips = self.tips is not None and (expand if tips is None else tips)
         lod_camera = camera if lod_size is None else camera.with_size(*lod_size)
         fade, bake_ms = (self._bake_impostors(lod_camera, visible) if use_impostors
                          else (None, 0.0))
-        clock = FrameClock(ctx)
-        frame = PassFrame(ctx, camera, t, look, targets, self.block, {} if profile else None)
-        self._begin(frame)
+        return ScenePlan(visible, fade, bake_ms, species, tip_types, expand,
+                         self.tips is not None and (expand if tips is None else tips),
+                         use_impostors, self.terrain is not None and terrain)
+
+    def draw_scene(self, frame: PassFrame, plan: ScenePlan, base=None) -> dict:
+        """The scene passes of ``frame`` (base meshes, tips, seabed, impostors) into its
+        bound scene target, which begin_scene cleared: a tiled workspace draws several
+        renderers' scenes into one target before the post passes. Their stats."""
+        ctx, camera, look = self.ctx, frame.camera, frame.look
+        visible, fade = plan.visible, plan.fade
         drawn = np.flatnonzero(visible & (fade < 1.0) if fade is not None else visible)
+        frame.bind_frame()
+        ctx.enable_only(ctx.DEPTH_TEST | ctx.CULL_FACE)
         with frame.counted("base"):
-            drew = (self.draw_base(drawn, expand, camera, look, fade) if base is None
-                    else base.draw_base(drawn, expand, camera, look))
+            drew = (self.draw_base(drawn, plan.expand, camera, look, fade) if base is None
+                    else base.draw_base(drawn, plan.expand, camera, look))
         # The tip and impostor passes draw plain triangles: polygon-mode lines for them.
         ctx.wireframe = look.wireframe
-        if draw_tips:
-            self.tips.cull(camera, ranges=self.tip_ranges(camera, species))
+        if plan.draw_tips:
+            self.tips.cull(camera, ranges=self.tip_ranges(camera, plan.species))
             with frame.counted("tips"):
-                self.tips.draw(camera, t, look, tip_types)
-        if self.terrain is not None and terrain:
+                self.tips.draw(camera, frame.t, look, plan.tip_types)
+        if plan.draw_terrain:
             self._draw_terrain(frame)
         impostors_drawn = 0
-        if use_impostors:
+        if plan.use_impostors:
             with frame.counted("impostors"):
-                impostors_drawn = self.impostors.draw(camera, t, look, visible=visible,
+                impostors_drawn = self.impostors.draw(camera, frame.t, look, visible=visible,
                                                       fade=fade)
-        # The full-screen passes: filled, with the renderer's frame block (the tip and impostor
-        # passes bound their own).
         ctx.wireframe = False
-        frame.bind_frame()
-        for post in (self.water, self.snow, self.god_rays, self.tone_map):
-            post.draw(frame)
-        cpu_ms = clock.ms()
-        clock.stop_gpu()
-        if read_image:
-            image = _flipped(targets.image_fbo.read(components=3), np.uint8, 3, camera)
-        else:
-            ctx.finish()
-            image = np.zeros((0, 0, 3), np.uint8)
-        wall_ms = clock.ms()
-        tip_stats = self.tips.stats(tip_types) if draw_tips else None
-        times = {"impostor_bake_ms": bake_ms, "frame_cpu_ms": cpu_ms, "frame_wall_ms": wall_ms,
-                 "frame_gpu_ms": clock.gpu_ms()}
-        result = Frame(image, self._stats(frame, visible, drawn, fade, drew, tip_stats,
-                                          impostors_drawn, expand, times))
-        if keep_hdr:
-            result.hdr = _flipped(targets.hdr.read(), np.float32, 4, camera)
-            result.depth = _flipped(targets.depth.read(), np.float32, None, camera)
-        return result
+        tip_stats = self.tips.stats(plan.tip_types) if plan.draw_tips else None
+        return scene_stats(self, frame, visible, drawn, fade, drew, tip_stats,
+                           impostors_drawn, plan.expand)
 
     def frame_targets(self, size: tuple[int, int]) -> FrameTargets:
         """The targets frames of this size draw into (``image``: the tone-mapped frame,
@@ -291,18 +297,6 @@ class Renderer:
             self._targets[size] = FrameTargets.create(self.ctx, size)
         return self._targets[size]
 
-    def _begin(self, frame: PassFrame) -> None:
-        """The scene target cleared and bound with the frame block, for the scene passes:
-        depth test and back-face culling (the meshes are closed)."""
-        import moderngl
-
-        scene = frame.targets.scene
-        scene.use()
-        self.ctx.viewport = (0, 0, frame.camera.width, frame.camera.height)
-        scene.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
-        frame.bind_frame()
-        self.ctx.enable_only(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
-
     def _draw_terrain(self, frame: PassFrame) -> None:
         """The seabed after the sealife on it: its pixels under them fail the early depth
         test instead of being shaded and then overdrawn. Filled triangles (its wireframe is
@@ -318,40 +312,6 @@ class Renderer:
             # The look's quality (pixels per tessellated edge) scales the seabed's too.
             self.terrain.draw(frame.look.wireframe, frame.look.quality / Look().quality)
         ctx.wireframe = frame.look.wireframe
-
-    def _stats(self, frame: PassFrame, visible: np.ndarray, drawn: np.ndarray,
-               fade: np.ndarray | None, drew: dict, tip_stats: dict | None,
-               impostors_drawn: int, expand: bool, times: dict) -> dict:
-        prims = {name: int(q.primitives) for name, q in frame.prims.items()}
-        camera, look = frame.camera, frame.look
-        return {
-            "primitives": int(sum(prims.values())),
-            "primitives_by_pass": prims,
-            "batches_total": len(visible),
-            "batches_drawn": len(drawn),
-            "batches_culled": int(len(visible) - visible.sum()),
-            "batches_impostor_only": int((visible & (fade >= 1.0)).sum())
-            if fade is not None else 0,
-            "batches_fading": int(((fade > 0) & (fade < 1) & visible).sum())
-            if fade is not None else 0,
-            "batches_tessellated": drew["tessellated"],
-            "batches_plain": drew["plain"],
-            "base_instances_tessellated": drew.get("instances_tessellated", 0),
-            "base_instances_drawn": drew["instances"],
-            "base_triangles_submitted": drew["triangles"],
-            "base_instances_frustum_culled": drew.get("frustum_culled", 0),
-            "base_instances_detail_culled": drew.get("detail_culled", 0),
-            "tip_instances_per_lod": tip_stats["per_lod"] if tip_stats else [],
-            "tip_instances_culled": tip_stats["culled"] if tip_stats else 0,
-            "impostors_drawn": int(impostors_drawn),
-            "max_factor_bound": float(self.base_pass.factor_bound(drawn, camera, look).max())
-            if expand and len(drawn) else 1.0,
-            **times,
-            **({"pass_ms": frame.times} if frame.times is not None else {}),
-            "size": [camera.width, camera.height],
-            "expand": bool(expand),
-            "renderer": self.ctx.info.get("GL_RENDERER", "?"),
-        }
 
     def gpu_bytes(self) -> dict:
         """Bytes of the reef's GPU data (compact representation)."""
@@ -378,9 +338,3 @@ class Renderer:
             targets.release(self.ctx)
         for obj in (self.water, self.snow, self.god_rays, self.tone_map, self.block):
             obj.release()
-
-
-def _flipped(data: bytes, dtype, components: int | None, camera: Camera) -> np.ndarray:
-    """A read-back of the camera's image size with row 0 at the top."""
-    shape = (camera.height, camera.width) + ((components,) if components else ())
-    return np.frombuffer(data, dtype).reshape(shape)[::-1].copy()

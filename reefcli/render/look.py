@@ -110,6 +110,11 @@ class Look:
     # (their tips still are): they can change the image by about a pixel (0: draw all).
     detail_pixels: float = 1.0
     optics: WaterOptics = field(default_factory=WaterOptics)
+    # Where the frame being drawn lies in the reef's frame (metres): a tile of a tiled
+    # workspace is drawn in its own coordinates, offset by its corner. The patterns that
+    # read positions (the seabed's grain, the caustics) add it, so neighbouring tiles meet
+    # without a seam.
+    origin: tuple[float, float] = (0.0, 0.0)
 
     def plain(self) -> Look:
         """Lit, no water effects: for contact sheets and pixel tests."""
@@ -124,7 +129,7 @@ class Look:
         return tuple((np.exp(kd * max(eye_depth, 0.0)) ** self.white_balance).tolist())
 
 
-FRAME_BLOCK_BYTES = 64 * 2 + 16 * 2 + 16 * 6 + 16 * 5 + 16 * 2
+FRAME_BLOCK_BYTES = 64 * 2 + 16 * 2 + 16 * 6 + 16 * 6 + 16 * 2
 
 
 def frame_block(camera: Camera, time: float, look: Look) -> bytes:
@@ -158,6 +163,7 @@ def pack_frame_block(view_proj, view, eye, viewport3, planes, time: float, look:
         np.array([*o.scatter, o.veil_gain]),
         np.array([*o.sun_dir, 0.0]),
         np.array([*o.sun_irradiance, o.sky_share]),
+        np.array([*look.origin, 0.0, 0.0]),
     ]
     floats = np.concatenate([np.asarray(view_proj, np.float32).T.ravel(),
                              np.asarray(view, np.float32).T.ravel(), *vec]).astype(np.float32)

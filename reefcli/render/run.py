@@ -71,18 +71,30 @@ def write_png(path: Path, image: np.ndarray) -> None:
         Image.fromarray(image, mode="RGB").save(tmp, format="PNG")
 
 
-def resolve_camera(args: RenderArgs, reef, width: int, height: int, far: float):
-    from reefcli.render.views import camera_from_view, ensure_views, parse_camera
+def resolve_camera(args: RenderArgs, reef, width: int, height: int, far: float,
+                   index=None):
+    """The frame's camera: --camera, or the named view (views.json, chosen on the reef, or
+    on a tiled workspace's ``index``, when missing)."""
+    from reefcli.render.views import (
+        camera_from_view,
+        ensure_tiled_views,
+        ensure_views,
+        parse_camera,
+    )
+
+    def views(require=None):
+        if index is not None:
+            return ensure_tiled_views(args.work, index, require=require)
+        return ensure_views(args.work, reef, require=require)
 
     if args.view and args.camera:
         raise ReefError("give either --view or --camera, not both")
     if args.camera:
         camera = parse_camera(args.camera)  # checked before views.json is touched
-        ensure_views(args.work, reef)
+        views()
         return "camera", camera_from_view(camera, width, height, far)
     name = args.view or "seabed-1"
-    views = ensure_views(args.work, reef, require=name)
-    return name, camera_from_view(views[name], width, height, far)
+    return name, camera_from_view(views(name)[name], width, height, far)
 
 
 def check(args: RenderArgs) -> None:
@@ -116,28 +128,33 @@ def run(args: RenderArgs, report: Reporter) -> Result:
     from reefcli.render.geometry_store import GeometryStore
     from reefcli.render.look import Look
     from reefcli.render.scene import load_reef
+    from reefcli.render.tiles import TileIndex
 
     check(args)
     width, height = parse_size(args.size)
     t0 = time.perf_counter()
-    reef = load_reef(args.work)
+    index = TileIndex.of_workspace(args.work)
+    reef = load_reef(args.work) if index is None else None
     look = Look(lod_colors=args.lod_colors, wireframe=args.wireframe)
-    name, camera = resolve_camera(args, reef, width, height, visibility_m(look))
+    name, camera = resolve_camera(args, reef, width, height, visibility_m(look), index)
     load_s = time.perf_counter() - t0
-    source = None
-    if args.motion is not None and not args.no_expand:
-        source = args.motion(reef.baked, camera.position, camera.yaw)
     times = [args.time + k / args.fps for k in range(args.frames)]
     images, dynamics_s = [], 0.0
     t = time.perf_counter()
     with headless_context() as ctx:
-        renderer = Renderer(ctx, reef, geometry_store=GeometryStore.of_workspace(args.work))
+        if index is None:
+            renderer = Renderer(ctx, reef, geometry_store=GeometryStore.of_workspace(args.work))
+        else:
+            from reefcli.render.tiled_view import TiledView
+
+            renderer = TiledView(ctx, index)
         upload_s = time.perf_counter() - t
+        source, apply = _motion(args, renderer, reef, camera, index)
         with report.progress(len(times) if len(times) > 1 else 0, "rendering") as advance:
             for when in times:
                 if source is not None:
                     t1 = time.perf_counter()
-                    renderer.set_motion(source.frame(when))  # forward from the last frame
+                    apply(source.frame(when))  # forward from the last frame
                     dynamics_s += time.perf_counter() - t1
                 frame = renderer.render(camera, when, look, expand=not args.no_expand)
                 error = ctx.error
@@ -160,6 +177,19 @@ def run(args: RenderArgs, report: Reporter) -> Result:
         write_text(args.stats, json.dumps(stats, indent=2) + "\n")
     return Result({"out": str(args.out), "written": [str(p) for p in outputs], **stats},
                   summary)
+
+
+def _motion(args: RenderArgs, renderer, reef, camera, index):
+    """The dynamics of what the camera sees (a MotionSource) and how a frame of it reaches
+    the renderer; for a tiled workspace, of the tile the camera is over. (None, None): the
+    reef still."""
+    if args.motion is None or args.no_expand:
+        return None, None
+    if index is None:
+        return args.motion(reef.baked, camera.position, camera.yaw), renderer.set_motion
+    tile, r, local = renderer.home_tile(camera)
+    return (args.motion(r.reef.baked, local.position, camera.yaw),
+            lambda frame: renderer.set_motion(frame, tile.name))
 
 
 def _write(args: RenderArgs, images: list[np.ndarray]) -> list[Path]:

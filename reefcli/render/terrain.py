@@ -1,5 +1,11 @@
 """The seabed on the GPU: the depth map as a float texture and a grid of quad patches over it
-(shaders/terrain.glsl tessellates them by distance and shades sand, rubble and rock)."""
+(shaders/terrain.glsl tessellates them by distance and shades sand, rubble and rock).
+
+A tile of a tiled workspace draws its own cells with a texture one cell wider on each side
+(``corner_cells``, ``patch_rows``, ``patch_cols``): its patches reach its neighbours' first
+cell centres, where theirs start, with the same heights and edge factors, so the seabed has no
+crack at a tile border and its normals there see across it.
+"""
 
 from __future__ import annotations
 
@@ -13,28 +19,40 @@ from reefcli.terrain.depth import seabed_depth
 PATCH_CELLS = 16  # depth-map cells along a patch side
 
 
-def patch_grid(depth: np.ndarray, pixel_size: float, cells: int = PATCH_CELLS):
+def patch_grid(depth: np.ndarray, pixel_size: float, cells: int = PATCH_CELLS,
+               rows: tuple[int, int] | None = None, cols: tuple[int, int] | None = None,
+               corner: tuple[float, float] = (0.0, 0.0)):
     """(vertices (4 P, 4) f32: corner x, y and the patch's z range, per patch in the order
     (x0,y0) (x1,y0) (x1,y1) (x0,y1)). Patch edges are on cell centres so the texture's
-    bilinear lookup covers the map from the first to the last centre."""
-    rows, cols = depth.shape
-    xs = sorted({*np.arange(0, cols - 1, cells).tolist(), cols - 1})
-    ys = sorted({*np.arange(0, rows - 1, cells).tolist(), rows - 1})
+    bilinear lookup covers the patches, from the centre of cell ``rows[0]`` (``cols[0]``) to
+    that of ``rows[1]`` (default: the map's first and last cells); ``corner``: where the
+    map's corner lies."""
+    n_rows, n_cols = depth.shape
+    r_first, r_last = rows if rows is not None else (0, n_rows - 1)
+    c_first, c_last = cols if cols is not None else (0, n_cols - 1)
+    xs = sorted({*np.arange(c_first, c_last, cells).tolist(), c_last})
+    ys = sorted({*np.arange(r_first, r_last, cells).tolist(), r_last})
     z = -depth
     out = []
     for r0, r1 in itertools.pairwise(ys):
         for c0, c1 in itertools.pairwise(xs):
             block = z[r0:r1 + 1, c0:c1 + 1]
             lo, hi = float(block.min()), float(block.max())
-            x0, x1 = (c0 + 0.5) * pixel_size, (c1 + 0.5) * pixel_size
-            y0, y1 = (r0 + 0.5) * pixel_size, (r1 + 0.5) * pixel_size
+            x0, x1 = (c0 + 0.5) * pixel_size + corner[0], (c1 + 0.5) * pixel_size + corner[0]
+            y0, y1 = (r0 + 0.5) * pixel_size + corner[1], (r1 + 0.5) * pixel_size + corner[1]
             for x, y in ((x0, y0), (x1, y0), (x1, y1), (x0, y1)):
                 out.append((x, y, lo, hi))
     return np.array(out, dtype=np.float32).reshape(-1, 4)
 
 
 class Terrain:
-    def __init__(self, ctx, depth: np.ndarray, pixel_size: float, quality: float = 8.0):
+    def __init__(self, ctx, depth: np.ndarray, pixel_size: float, quality: float = 8.0,
+                 corner_cells: tuple[int, int] = (0, 0),
+                 patch_rows: tuple[int, int] | None = None,
+                 patch_cols: tuple[int, int] | None = None):
+        """``corner_cells``: how many cells (columns, rows) of ``depth`` lie before the
+        frame's origin (a tile's margin); ``patch_rows``/``patch_cols``: the first and last
+        cells of ``depth`` the patches span (default: all)."""
         import moderngl
 
         self.ctx = ctx
@@ -42,10 +60,12 @@ class Terrain:
         self.pixel_size = float(pixel_size)
         rows, cols = self.depth.shape
         self.size_m = (cols * self.pixel_size, rows * self.pixel_size)
+        self.corner_m = (-corner_cells[0] * self.pixel_size, -corner_cells[1] * self.pixel_size)
         self.texture = ctx.texture((cols, rows), 1, self.depth.tobytes(), dtype="f4")
         self.texture.filter = (moderngl.LINEAR, moderngl.LINEAR)
         self.texture.repeat_x = self.texture.repeat_y = False
-        grid = patch_grid(self.depth, self.pixel_size)
+        grid = patch_grid(self.depth, self.pixel_size, rows=patch_rows, cols=patch_cols,
+                          corner=self.corner_m)
         self.n_patches = len(grid) // 4
         self.vbo = ctx.buffer(grid.tobytes())
         self.quality = float(quality)
@@ -70,9 +90,11 @@ class Terrain:
         terrain's own quality."""
         import moderngl
 
+        if not self.n_patches:
+            return
         prog, vao = self._program(wireframe)
         self.texture.use(1)
-        set_uniforms(prog, u_depth=1, u_map_size=self.size_m,
+        set_uniforms(prog, u_depth=1, u_map_size=self.size_m, u_map_corner=self.corner_m,
                      u_texel=(1.0 / self.depth.shape[1], 1.0 / self.depth.shape[0]),
                      u_quality=self.quality * quality_scale,
                      u_max_level=float(min(64, 2 * PATCH_CELLS)))

@@ -56,14 +56,35 @@ def ensure_views(work: Path, reef, require: str | None = None) -> dict[str, dict
     chosen for; after a new simulation they are chosen again, while views a user wrote or
     edited (no ``auto``) stay as they are. A ``require``d view that is not among them is an
     error before anything is written."""
+    return _ensure(work, _population_sha(work), lambda: default_views(reef), require)
+
+
+def ensure_tiled_views(work: Path, index, require: str | None = None) -> dict[str, dict]:
+    """ensure_views for a tiled workspace (a reefcli.render.tiles.TileIndex): the paper's
+    views are chosen on its most populous tile and moved into the reef's frame; they are
+    chosen again after a new simulation (its build key)."""
+    return _ensure(work, index.key, lambda: tiled_default_views(index), require)
+
+
+def tiled_default_views(index) -> dict[str, dict]:
+    from reefcli.render.scene import load_reef
+
+    tile = max(index.tiles, key=lambda t: (t.individuals, t.name))
+    views = default_views(load_reef(tile.folder))
+    for view in views.values():
+        x, y, z = view["position"]
+        view["position"] = [round(x + tile.box[0], 3), round(y + tile.box[1], 3), z]
+    return views
+
+
+def _ensure(work: Path, population: str | None, choose, require: str | None) -> dict:
     views = read_views(work)
-    population = _population_sha(work)
     stored = stored_population(work)
     if views and stored != population:
         views = {name: v for name, v in views.items() if not v.get("auto")}
     missing = [name for name in PAPER_VIEWS if name not in views]
     if missing or (views and stored != population):
-        chosen = default_views(reef)
+        chosen = choose()
         for name in missing:
             views[name] = {**chosen[name], "auto": True}
         if require is None or require in views:

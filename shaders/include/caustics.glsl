@@ -22,10 +22,10 @@ float caustic_cells(vec2 p, float t) {
     return texture(u_caustics, at).r;
 }
 
-// Where the light reaching p crossed the surface (z = 0).
+// Where the light reaching p crossed the surface (z = 0), in the reef's frame.
 vec2 surface_entry(vec3 p) {
     vec3 s = u_sun_dir.xyz;
-    return p.xy - s.xy * (p.z / min(s.z, -1e-3));
+    return p.xy + u_origin.xy - s.xy * (p.z / min(s.z, -1e-3));
 }
 
 // Mean-one caustic factor at p, fading with depth (waves focus less at depth) and scale (m).

@@ -15,6 +15,8 @@ layout(std140, binding = 0) uniform FrameBlock {
     vec4 u_scatter;       // rgb: scattering coefficient b (1/m); w: veiling-light gain
     vec4 u_sun_dir;       // xyz: unit direction the refracted sunlight travels (z < 0)
     vec4 u_sun;           // rgb: irradiance just below the surface; w: sky (ambient) share
+    vec4 u_origin;        // xy: where this draw's frame lies in the reef's (a tile's corner,
+                          // metres); the patterns that read positions add it. zw: unused
     ivec4 u_flags;        // x fog, y caustics, z god rays, w marine snow (1 = on)
     ivec4 u_modes;        // x lod colours, y wireframe, z max tessellation factor, w: unused
 };
