@@ -194,3 +194,45 @@ def small_baked_reef(tmp_path_factory) -> Path:
     run_cli("build", "--region", "184,40,200,56", "--count", "40", "--steps", "0", "--until",
             "bake", "--jobs", "1", "-q", "--out", work)
     return work
+
+
+# -- a tiled reef: 512 m x 256 m at 2 m cells, two tiles of 256 m --------------------------
+# A guest, its host and a large coral: larvae, strips and guests all cross tile borders.
+TILE_SPECIES = ("amphiprion_ocellaris", "heteractis_magnifica", "porites_lobata")
+
+
+@pytest.fixture(scope="session")
+def tiled_inputs(tmp_path_factory):
+    import shutil
+
+    from reefcli.terrain import generate
+
+    root = tmp_path_factory.mktemp("tiled")
+    depth = np.nan_to_num(generate("fringing", 256, 2.0, 11), nan=0.0)[:128]
+    folder = root / "species"
+    folder.mkdir()
+    for sid in TILE_SPECIES:
+        shutil.copy(REPO / "species" / f"{sid}.yaml", folder / f"{sid}.yaml")
+    return write_depth(root / "depth.exr", depth, 2.0), folder
+
+
+def tiled_build(inputs, out, *extra):
+    """`reefcli build` of the tiled reef (6 steps), in-process."""
+    from typer.testing import CliRunner
+
+    from reefcli.cli.app import app
+
+    depth, species = inputs
+    return CliRunner().invoke(app, ["build", str(depth), "--species", str(species),
+                                    "--site", "fringing", "--steps", "6", "--count", "400",
+                                    "--tile-size", "256", "--no-views", "--out", str(out),
+                                    "--quiet", *extra])
+
+
+@pytest.fixture(scope="session")
+def serial_build(tiled_inputs, tmp_path_factory):
+    """The tiled reef built in one process: its workspace (the package in package/)."""
+    out = tmp_path_factory.mktemp("serial") / "reef"
+    result = tiled_build(tiled_inputs, out)
+    assert result.exit_code == 0, result.output
+    return out

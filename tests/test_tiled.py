@@ -22,11 +22,9 @@ from reefcli.simulate.spread import block_counts
 from reefcli.simulate.tiling import Tiling
 from reefcli.site import resolve_site
 from reefcli.terrain import generate
-from tests.conftest import REPO, write_depth
+from tests.conftest import tiled_build as _build
 
 FIELDS = ("id", "species", "x", "y", "radius", "age", "growth", "vigor", "yaw")
-# A guest, its host and a large coral: larvae, strips and guests all cross tile borders.
-TILE_SPECIES = ("amphiprion_ocellaris", "heteractis_magnifica", "porites_lobata")
 
 
 def _tiled_run(env, species, site, seed, count, steps, tile_m):
@@ -75,44 +73,9 @@ def test_tile_size_below_the_minimum_is_refused(bundled_species):
 
 
 # -- builds -------------------------------------------------------------------------------
-def _species_dir(root):
-    folder = root / "species"
-    folder.mkdir()
-    for sid in TILE_SPECIES:
-        shutil.copy(REPO / "species" / f"{sid}.yaml", folder / f"{sid}.yaml")
-    return folder
-
-
-@pytest.fixture(scope="module")
-def tiled_inputs(tmp_path_factory):
-    root = tmp_path_factory.mktemp("tiled")
-    depth = np.nan_to_num(generate("fringing", 256, 2.0, 11), nan=0.0)[:128]
-    return write_depth(root / "depth.exr", depth, 2.0), _species_dir(root)
-
-
-def _build(inputs, out, *extra):
-    from typer.testing import CliRunner
-
-    from reefcli.cli.app import app
-
-    depth, species = inputs
-    return CliRunner().invoke(app, ["build", str(depth), "--species", str(species),
-                                    "--site", "fringing", "--steps", "6", "--count", "400",
-                                    "--tile-size", "256", "--no-views", "--out", str(out),
-                                    "--quiet", *extra])
-
-
 def _digest(folder) -> dict[str, str]:
     return {str(p.relative_to(folder)): hashlib.sha256(p.read_bytes()).hexdigest()
             for p in sorted(folder.rglob("*")) if p.is_file()}
-
-
-@pytest.fixture(scope="module")
-def serial_build(tiled_inputs, tmp_path_factory):
-    out = tmp_path_factory.mktemp("serial") / "reef"
-    result = _build(tiled_inputs, out)
-    assert result.exit_code == 0, result.output
-    return out
 
 
 @pytest.fixture(scope="module")
