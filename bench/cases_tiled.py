@@ -72,15 +72,21 @@ def tiled_1km2(quick: bool) -> dict:
     entry = ws.manifest()["stages"]["simulate"]
     tiles = entry["tiled"]["tiles"]
     counts = [h["count"] for h in entry["tiled"]["history"]]
-    # the client's serial part of the simulate stage: the wave sweep and the pilot estimate
+    # the client's serial part of the simulate stage: reading the map and its wave field
+    # (per cell), and the pilot estimate (its windows are capped at PILOT_MAX_M2: constant)
     from reefcli.builder.run import _simulate_args
     from reefcli.builder.tiled import Prepared
 
+    sim_args = _simulate_args(BuildArgs(out=root / "reef2", depth=depth, site="fringing",
+                                        count=count, steps=steps), root / "reef2")
+    Prepared(sim_args).estimate()  # imports and compiled kernels loaded: not per cell
     t = time.perf_counter()
-    prep = Prepared(_simulate_args(BuildArgs(out=root / "reef2", depth=depth, site="fringing",
-                                             count=count, steps=steps), root / "reef2"))
+    prep = Prepared(sim_args)
+    fields_s = time.perf_counter() - t
+    t = time.perf_counter()
     prep.estimate()
-    client_s = time.perf_counter() - t
+    pilot_s = time.perf_counter() - t
+    client_s = fields_s + pilot_s
     cells = prep.env.depth.size
     # the tile with the most individuals: the slowest of the per-tile tasks
     name = max(tiles, key=lambda n: tiles[n]["individuals"])
@@ -89,9 +95,9 @@ def tiled_1km2(quick: bool) -> dict:
                         BuildArgs(out=root / "reef2", depth=depth, views=False))
     tile_s = time.perf_counter() - t
     individuals = runs[2]["individuals"]
-    table = _extrapolate(sim1 - client_s, sim2 - client_s, steps, counts, client_s / cells,
-                         tile_s / tiles[name]["individuals"], runs[2]["worker_peak_mb"],
-                         individuals / (cells * 0.25 * 0.25))
+    table = _extrapolate(sim1 - client_s, sim2 - client_s, steps, counts, fields_s / cells,
+                         pilot_s, tile_s / tiles[name]["individuals"],
+                         runs[2]["worker_peak_mb"], individuals / (cells * 0.25 * 0.25))
     return {"map": f"{size}x{size} at 0.25 m", "steps": steps, "tiles": len(tiles),
             "individuals": individuals,
             "simulate_1_worker_s": sim1, "simulate_2_workers_s": sim2,
@@ -99,7 +105,8 @@ def tiled_1km2(quick: bool) -> dict:
             "worker_peak_mb": {1: runs[1]["worker_peak_mb"], 2: runs[2]["worker_peak_mb"]},
             "client_setup_s": {w: runs[w]["seconds"] - runs[w]["stages"]["simulate"]
                                for w in runs},
-            "client_serial_s": client_s,
+            "client_serial_s": client_s, "client_fields_s": fields_s,
+            "client_pilot_s": pilot_s,
             "scaling_efficiency_workers_only": (sim1 - client_s) / (2 * (sim2 - client_s)),
             "one_tile_build_s": tile_s, "one_tile_stages_s": {
                 k: v["seconds"] for k, v in stages.items()},
@@ -107,8 +114,8 @@ def tiled_1km2(quick: bool) -> dict:
             "client_peak_mb": peak_rss_mb(), "whole_reef": table}
 
 
-def _extrapolate(work1, work2, steps, counts, client_per_cell, build_per_individual,
-                 worker_mb, density) -> dict:
+def _extrapolate(work1, work2, steps, counts, client_per_cell, pilot_s,
+                 build_per_individual, worker_mb, density) -> dict:
     """Time and memory per worker of a whole reef, from this run's measured costs.
 
     Assumes: the simulation's work per individual-step is this run's (one worker), the
@@ -116,8 +123,9 @@ def _extrapolate(work1, work2, steps, counts, client_per_cell, build_per_individ
     over as many 256 m tiles as this density gives; each step costs the workers' share plus
     this run's per-step overhead (what two workers took beyond half of one); the per-tile
     stages cost this run's largest tile per individual, spread evenly over the workers
-    (tiles are many more than workers); the client's serial part (the wave sweep and the
-    pilot estimate) grows with the cells; a worker holds one 256 m tile as here."""
+    (tiles are many more than workers); the client's serial part grows with the cells
+    (reading the map, its wave field), plus the pilot estimate, which does not (its windows
+    are capped); a worker holds one 256 m tile as here."""
     individual_steps = sum(counts)
     per_individual_step = work1 / individual_steps
     overhead = max(0.0, (work2 - work1 / 2) / steps)
@@ -126,12 +134,13 @@ def _extrapolate(work1, work2, steps, counts, client_per_cell, build_per_individ
     out = {"assumed": {"per_individual_step_s": per_individual_step,
                        "per_step_overhead_s": overhead,
                        "build_per_individual_s": build_per_individual,
-                       "client_per_cell_s": client_per_cell, "cells": cells,
+                       "client_per_cell_s": client_per_cell, "pilot_s": pilot_s,
+                       "cells": cells,
                        "tiles": math.ceil(cells / (TILE_M / 0.25) ** 2)}}
     for w in WORKERS:
         sim = per_individual_step * whole_steps / w + 100 * overhead
         build = build_per_individual * WHOLE_REEF / w
-        client = client_per_cell * cells
+        client = client_per_cell * cells + pilot_s
         out[w] = {"simulate_s": sim, "tiles_s": build, "client_s": client,
                   "total_s": sim + build + client, "worker_memory_mb": worker_mb}
     return out

@@ -16,8 +16,8 @@ import pytest
 
 from reefcli.render.camera import Camera
 from reefcli.render.look import Look
-from reefcli.render.tiles import TileIndex, TileInfo
 from reefcli.render.tiled_view import TiledView, tile_camera
+from reefcli.render.tiles import TileIndex, TileInfo
 from tests.conftest import run_cli
 
 SIZE = (320, 180)
@@ -121,8 +121,10 @@ def test_render_command_on_a_tiled_workspace(serial_build, index, tmp_path):
     views = json.loads((work / "views.json").read_text())["views"]
     assert set(views) >= {"seabed-1", "seabed-2", "clownfish", "floating"}
     busiest = max(index.tiles, key=lambda t: t.individuals)
-    x, y, _z = views["seabed-1"]["position"]
-    assert abs(x - (busiest.box[0] + busiest.box[2]) / 2) < 0.5 * 256 + 10
+    for name in ("seabed-1", "seabed-2"):  # over the busiest tile (a few metres back)
+        x, y, _z = views[name]["position"]
+        x0, y0, x1, y1 = busiest.box
+        assert x0 - 6 <= x <= x1 + 6 and y0 - 6 <= y <= y1 + 6, (name, x, y, busiest.box)
     stats = json.loads((tmp_path / "s.json").read_text())
     assert stats["tiles"]["total"] == 2 and 1 <= len(stats["tiles"]["drawn"]) <= 2
     run_cli("render", work, "--camera", "40,128,-3,180,-20", "--size", "160x90", "--out",

@@ -84,3 +84,18 @@ def test_depth_limited_breaking():
     assert np.all(H <= 0.78 * h + 1e-12)
     assert H[0] == pytest.approx(0.39)
     assert H[-1] == pytest.approx(3.0 * waves.shoaling_coefficient(k, h, T)[-1])
+
+
+@pytest.mark.parametrize("period", [3.0, 8.0, 14.0, 20.0])
+def test_tabulated_shoaling_matches_the_dispersion_relation(period):
+    """The wave field's table of Ks over k0 h against the Newton solution, from 1 mm to the
+    deep ocean: within 1e-8, and exact in the limits (deep: 1; long waves: (4 k0 h)^-1/4)."""
+    depth = np.geomspace(1e-3, 3000.0, 200_001)
+    exact = waves.shoaling_coefficient(waves.wavenumber(depth, period), depth, period)
+    got = waves.shoaling_by_depth(depth, period)
+    assert np.max(np.abs(got / exact - 1.0)) < 1e-8
+    k0 = (2 * np.pi / period) ** 2 / waves.G
+    assert waves.shoaling_by_depth(np.array([1e5]), period)[0] == 1.0
+    assert waves.shoaling_by_depth(np.array([1e-12]), period)[0] == pytest.approx(
+        (4 * k0 * 1e-12) ** -0.25, rel=1e-12)
+    assert waves.shoaling_by_depth(depth.reshape(-1, 1), period).shape == (len(depth), 1)

@@ -269,7 +269,8 @@ def render(
     json: Json = False,
 ) -> None:
     """Render one frame of the reef headless (EGL) to PNG: the GPU fine level (tessellation,
-    skin, tips, impostors), seabed and underwater look."""
+    skin, tips, impostors), seabed and underwater look. A tiled workspace is read only
+    where the camera sees it."""
     render = stage("render")
     report = Reporter(quiet, json)
     args = render.Args(work=work, out=out, view=view, camera=camera, size=size, stats=stats,
@@ -307,7 +308,8 @@ def preview(
     json: Json = False,
 ) -> None:
     """Open the live swim-through window: the reef as `reefcli render` draws it, with a
-    HUD, picking, toggles and (with --watch) live edits. Press H in it for the keys."""
+    HUD, picking, toggles and (with --watch) live edits. Press H in it for the keys. A
+    tiled workspace loads its tiles as the camera comes near."""
     preview = stage("preview")
     report = Reporter(quiet, json)
     args = preview.Args(work=work, view=view, size=size, fullscreen=fullscreen, watch=watch,

@@ -85,8 +85,7 @@ def wave_field(depth: np.ndarray, pixel_size: float, site: Site) -> tuple[np.nda
     wet = np.isfinite(depth)
     h = np.where(wet, depth, 1.0).astype(np.float64)
     wv = site.waves
-    k = waves.wavenumber(h, wv.period_s)
-    free = wv.height_m * (waves.shoaling_coefficient(k, h, wv.period_s) if wv.shoaling else 1.0)
+    free = wv.height_m * (waves.shoaling_by_depth(h, wv.period_s) if wv.shoaling else 1.0)
     cap = np.where(wet, np.minimum(free, wv.breaking_index * h), 0.0)
     height = shelter(cap, free, wv.direction_deg, pixel_size, wv.recovery_m) if wv.sheltering \
         else cap

@@ -111,7 +111,8 @@ class Workspace:
         if tiled:
             raise ReefError(f"{self.root}: a tiled workspace, whose tiles are workspaces of "
                             f"their own: give one of them, {self.root}/tiles/<tile> "
-                            f"(docs/cluster.md)")
+                            f"(`reefcli render` and `reefcli preview` draw the whole reef; "
+                            f"docs/cluster.md)")
         if entry is None:
             raise ReefError(f"{self.root}: stage {stage!r} has not run in this workspace "
                             f"(run `reefcli {stage}` first)")

@@ -70,6 +70,7 @@ class TileEnv:
     row0: int  # the crop's first cell in the map
     col0: int
     pixel_size: float
+    cache: dict = field(default_factory=dict, compare=False, repr=False)  # wet_blocks
 
     @classmethod
     def crop(cls, growth_stack, wet, tile: Tile, margin_cells: int) -> TileEnv:
@@ -253,10 +254,10 @@ def _supply(model: Model, tile: Tile, env: TileEnv, step: int) -> Candidates:
     nsp = len(t.ids)
     if not np.any(t.supply > 0):
         return Candidates.empty()
-    blocks, cells = wet_cells_by_block(model.tiling, tile, env)
+    blocks, counts, offsets, cells = wet_blocks(model.tiling, tile, env)
     if not len(blocks):
         return Candidates.empty()
-    ha = np.array([len(c) for c in cells]) * env.pixel_size**2 / 1e4 * model.supply_scale
+    ha = counts * env.pixel_size**2 / 1e4 * model.supply_scale
     key = (blocks[:, None] * nsp + np.arange(nsp)[None, :]).ravel()
     lam = (t.supply[None, :] * dt * ha[:, None]).ravel()
     n = draws.poisson(seed, "simulate.supply", step, key, lam)
@@ -265,11 +266,9 @@ def _supply(model: Model, tile: Tile, env: TileEnv, step: int) -> Candidates:
     b, s = np.divmod(which, nsp)
     key_a = -1 - blocks[b]
     key_b = s * (1 << 32) + j
-    counts = np.array([len(c) for c in cells])
     pick = np.floor(draws.uniform(seed, "simulate.supply.cell", step, key_a, key_b)
                     * counts[b]).astype(np.int64)
-    offsets = np.concatenate([[0], np.cumsum(counts)[:-1]])
-    flat = np.concatenate(cells)[offsets[b] + pick]
+    flat = cells[offsets[b] + pick]
     row, col = np.divmod(flat, model.tiling.shape[1])
     px = env.pixel_size
     x = (col + draws.uniform(seed, "simulate.supply.x", step, key_a, key_b)) * px
@@ -277,11 +276,15 @@ def _supply(model: Model, tile: Tile, env: TileEnv, step: int) -> Candidates:
     return Candidates(s.astype(np.int16), x, y, key_a, key_b)
 
 
-def wet_cells_by_block(tiling: Tiling, tile: Tile, env: TileEnv):
-    """The tile's blocks with wet cells, and each one's wet cells (map-wide cell index) in
-    row order."""
+def wet_blocks(tiling: Tiling, tile: Tile, env: TileEnv):
+    """The tile's blocks with wet cells: (blocks, counts, offsets, cells), block k's wet
+    cells (map-wide cell index, in row order) being ``cells[offsets[k]:][:counts[k]]``.
+    Made once per tile environment: the outside supply reads it every step."""
     from reefcli.simulate.tiling import BLOCK_CELLS
 
+    key = ("wet_blocks", tile.rows.start, tile.rows.stop, tile.cols.start, tile.cols.stop)
+    if key in env.cache:
+        return env.cache[key]
     rr, cc = np.nonzero(env.wet)
     rr, cc = rr + env.row0, cc + env.col0
     inside = ((rr >= tile.rows.start) & (rr < tile.rows.stop) & (cc >= tile.cols.start)
@@ -291,8 +294,9 @@ def wet_cells_by_block(tiling: Tiling, tile: Tile, env: TileEnv):
     flat = rr * tiling.shape[1] + cc
     order = np.lexsort((flat, block))
     block, flat = block[order], flat[order]
-    blocks, first = np.unique(block, return_index=True)
-    return blocks, np.split(flat, first[1:]) if len(blocks) else []
+    blocks, offsets, counts = np.unique(block, return_index=True, return_counts=True)
+    env.cache[key] = out = (blocks, counts.astype(np.int64), offsets.astype(np.int64), flat)
+    return out
 
 
 # -- what a neighbour needs ---------------------------------------------------------------

@@ -17,7 +17,7 @@ import numpy as np
 from reefcli import rng as rngs
 from reefcli.formats.population import Population
 from reefcli.simulate import draws, kernels
-from reefcli.simulate.phases import Model, TileEnv, join, wet_cells_by_block
+from reefcli.simulate.phases import Model, TileEnv, join, wet_blocks
 from reefcli.simulate.tiling import CUTOFF_M, Tile, pack_ids
 
 
@@ -40,7 +40,7 @@ def block_counts(model: Model, wet: np.ndarray, count: int) -> np.ndarray:
 def spread(model: Model, tile: Tile, env: TileEnv, counts: np.ndarray) -> Population:
     """Everyone the random spread draws in the tile's blocks (guests where drawn)."""
     t, seed = model.table, model.seed
-    blocks, cells = wet_cells_by_block(model.tiling, tile, env)
+    blocks, sizes, offsets, cells = wet_blocks(model.tiling, tile, env)
     n = counts[blocks] if len(blocks) else np.zeros(0, dtype=np.int64)
     which = np.repeat(np.arange(len(blocks)), n)
     j = np.arange(len(which)) - np.repeat(np.cumsum(n) - n, n)
@@ -52,10 +52,8 @@ def spread(model: Model, tile: Tile, env: TileEnv, counts: np.ndarray) -> Popula
     nsp = len(t.ids)
     species = np.minimum(np.floor(u("simulate.initial.species") * nsp), nsp - 1).astype(
         np.int64)
-    sizes = np.array([len(c) for c in cells], dtype=np.int64)
-    offsets = np.concatenate([[0], np.cumsum(sizes)[:-1]]).astype(np.int64)
     pick = np.floor(u("simulate.initial.cell") * sizes[which]).astype(np.int64)
-    flat = np.concatenate(cells)[offsets[which] + pick] if len(cells) else pick
+    flat = cells[offsets[which] + pick] if len(cells) else pick
     row, col = np.divmod(flat, model.tiling.shape[1])
     px = env.pixel_size
     x = (col + u("simulate.initial.x")) * px
