@@ -8,7 +8,9 @@
 // every value on an edge is evaluated canonically (include/pnaen.glsl). Define
 // EXPAND_CAPTURE and load the vertex, tessellation and geometry stages to append the
 // tessellated triangles to a storage buffer instead of rasterising them (tests); rendering
-// loads every stage but the geometry one.
+// loads every stage but the geometry one. ID_PASS (reefcli/render/ids.py) writes, instead of
+// a colour, the species' index in the legend and the individual's population index (exact
+// floats below 2^24) of every pixel.
 #include "frame.glsl"
 
 #if defined(VERTEX_SHADER)
@@ -21,6 +23,9 @@ in vec4 in_inst;   // per instance: world position xyz, uniform scale w
 in float in_yaw;   // per instance: rotation about +z (radians)
 in vec4 in_sway;   // per instance: the dynamics' sway (reefcli/render/motion_gpu.py): the
                    // base bends by xyz * (h / w)^2 at height h over it; w = 0: still
+#ifdef ID_PASS
+in float in_individual;  // per instance: its population index
+#endif
 
 // Fish swim (u_swim.w = 1): a body wave along the body's +x axis (mesh units), lateral
 // (local y), growing toward the tail: u_swim.x amplitude per unit of body length,
@@ -48,6 +53,9 @@ out vec3 te_normal;
 out vec2 te_uv;
 out float te_level;
 out float te_height;
+#ifdef ID_PASS
+flat out float te_individual;
+#endif
 #else
 out vec3 v_pos;
 out vec3 v_normal;
@@ -56,6 +64,9 @@ out vec2 v_uv;
 out vec2 v_dom_uv;
 out float v_scale;
 flat out int v_id;
+#ifdef ID_PASS
+flat out float v_individual;
+#endif
 #endif
 
 void main() {
@@ -82,6 +93,9 @@ void main() {
     te_uv = in_uv;
     te_level = 1.0;
     te_height = h;
+#ifdef ID_PASS
+    te_individual = in_individual;
+#endif
     gl_Position = u_view_proj * vec4(pos, 1.0);
 #else
     v_pos = pos;
@@ -91,6 +105,9 @@ void main() {
     v_dom_uv = in_dom_uv;
     v_scale = in_inst.w;
     v_id = gl_VertexID;
+#ifdef ID_PASS
+    v_individual = in_individual;
+#endif
 #endif
 }
 #endif
@@ -113,6 +130,10 @@ in vec2 v_uv[];
 in vec2 v_dom_uv[];
 in float v_scale[];
 flat in int v_id[];
+#ifdef ID_PASS
+flat in float v_individual[];
+patch out float p_individual;
+#endif
 
 out vec3 c_pos[];
 out vec3 c_normal[];
@@ -176,6 +197,9 @@ void main() {
 #ifdef EXPAND_CAPTURE
     p_corner_ids = ivec3(v_id[0], v_id[1], v_id[2]);
 #endif
+#ifdef ID_PASS
+    p_individual = v_individual[0];
+#endif
 
     for (int e = 0; e < 3; ++e) {
         int j = (e + 1) % 3, ka = 4 + 2 * e, kb = 3 + 2 * e;  // neighbour's vertex at a, b
@@ -217,6 +241,10 @@ patch in vec3 p_n[3];
 patch in vec4 p_edge_uv[3];
 #ifdef EXPAND_CAPTURE
 patch in ivec3 p_corner_ids;
+#endif
+#ifdef ID_PASS
+patch in float p_individual;
+flat out float te_individual;
 #endif
 
 uniform sampler2D u_param;  // rgb: offset direction in the tangent frame, a: metres
@@ -261,6 +289,9 @@ void main() {
     te_uv = uv;
     te_level = gl_TessLevelInner[0];
     te_height = h;
+#ifdef ID_PASS
+    te_individual = p_individual;
+#endif
 #ifdef EXPAND_CAPTURE
     te_coord = w;
     te_patch = p_corner_ids;
@@ -361,6 +392,12 @@ void main() {
     vec4 c = base_material(w_pos, w_normal, w_uv, w_level, w_height);
     f_color = vec4(wire_color(c.rgb, w_bary), 1.0);
 }
+#elif defined(ID_PASS)
+flat in float te_individual;
+uniform float u_species_index;  // the species' index in the legend
+layout(location = 0) out vec4 f_id;
+
+void main() { f_id = vec4(u_species_index, te_individual, 0.0, 1.0); }
 #else
 in vec3 te_pos;
 in vec3 te_normal;

@@ -135,6 +135,9 @@ const vec3 ROCK = vec3(0.30, 0.29, 0.27);
 const vec3 TURF = vec3(0.28, 0.33, 0.22);  // algal turf on shallow rock
 const vec3 LAND = vec3(0.45, 0.52, 0.30);
 
+#ifdef ID_PASS
+void main() { f_color = vec4(-1.0, -1.0, 0.0, 1.0); }  // the seabed: no species, no one
+#else
 void main() {
     vec2 xy = te_pos.xy;
     vec2 step = u_texel * u_map_size;  // one cell
@@ -162,4 +165,5 @@ void main() {
     f_color = vec4(reef_shade(albedo, n, te_pos, mix(0.9, 0.6, rock)), 1.0);
 #endif
 }
+#endif
 #endif

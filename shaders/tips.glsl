@@ -6,7 +6,8 @@
 // shader shades with the reef's underwater lighting (lighting.glsl).
 //
 // Defines: LODS; CAPTURE_ALBEDO for the impostor capture (TipPass.draw_range): the unlit
-// linear albedo, as base.glsl's capture writes it.
+// linear albedo, as base.glsl's capture writes it; ID_PASS (reefcli/render/ids.py): the
+// species' legend index and the owner's population index, as base.glsl's ID pass.
 
 #include "../tips_common.glsl"
 
@@ -52,9 +53,16 @@ out vec3 v_world;
 out vec3 v_normal;
 out float v_height;
 flat out uint v_type;
+#ifdef ID_PASS
+layout(std430, binding = 11) readonly buffer TipOwners { uint tip_owner[]; };
+flat out float v_owner;
+#endif
 
 void main() {
     TipInstance t = tip_inst[in_instance];
+#ifdef ID_PASS
+    v_owner = float(tip_owner[in_instance]);
+#endif
     vec4 q = tip_quat(t);
     vec3 axis = quat_rotate(q, vec3(0.0, 0.0, 1.0));
     vec3 p = tip_position(t) + t.scale * quat_rotate(q, in_position);
@@ -106,6 +114,12 @@ uniform int u_lod;
 
 layout(location = 0) out vec4 f_color;
 
+#ifdef ID_PASS
+layout(std430, binding = 12) readonly buffer TipSpecies { float tip_species[]; };
+flat in float v_owner;
+
+void main() { f_color = vec4(tip_species[v_type], v_owner, 0.0, 1.0); }
+#else
 void main() {
     // Tips are thin open shells seen from both sides.
     vec3 n = normalize(gl_FrontFacing ? v_normal : -v_normal);
@@ -122,4 +136,5 @@ void main() {
     }
     f_color = vec4(reef_shade(albedo, n, v_world, tip_color[v_type].a), 1.0);
 }
+#endif
 #endif

@@ -250,6 +250,10 @@ def render(
     stats: Annotated[Path | None, typer.Option(
         help="Also write the frame's statistics (primitives, batches, tips per LOD, "
              "impostors, CPU and GPU time) as JSON.", dir_okay=False)] = None,
+    ids: Annotated[Path | None, typer.Option(
+        help="Also write the species-ID pass: an EXR with the channels species (index into "
+             "the legend; -1 seabed, -2 open water) and individual (population row; -1 "
+             "none), and the legend as FILE.json beside it.", dir_okay=False)] = None,
     time: Annotated[float, typer.Option("--time", help="Animation time, seconds.", min=0.0)]
     = 0.0,
     frames: Annotated[int, typer.Option(
@@ -274,7 +278,7 @@ def render(
     render = stage("render")
     report = Reporter(quiet, json)
     args = render.Args(work=work, out=out, view=view, camera=camera, size=size, stats=stats,
-                       time=time, no_expand=no_expand, wireframe=wireframe,
+                       ids=ids, time=time, no_expand=no_expand, wireframe=wireframe,
                        lod_colors=lod_colors, frames=frames, fps=fps,
                        motion=motion_source if dynamics else None)
     report.result(render.run(args, report))

@@ -45,11 +45,14 @@ class BasePass:
             for bi, edge in sp.geom.batch_edge_max.items():
                 self.batch_edge[bi] = edge
 
-    def programs(self, wireframe: bool, fade: bool = False):
+    def programs(self, wireframe: bool, fade: bool = False, ids: bool = False):
         """(tessellated, plain) base programs: with ``fade`` the variants that dither a
         batch out in the impostor band, with ``wireframe`` the shader-drawn wireframe ones
-        (include/wireframe.glsl says why not polygon-mode lines; they always can fade)."""
-        if wireframe:
+        (include/wireframe.glsl says why not polygon-mode lines; they always can fade),
+        with ``ids`` the ID pass's (reefcli/render/ids.py)."""
+        if ids:
+            defines, extra = {"ID_PASS": 1}, ()
+        elif wireframe:
             defines, extra = {"WIREFRAME": 1, "LOD_FADE": 1}, ("GEOMETRY_SHADER",)
         else:
             defines, extra = ({"LOD_FADE": 1} if fade else {}), ()
@@ -70,7 +73,7 @@ class BasePass:
         return np.clip(np.ceil(px / look.quality), 1.0, look.max_factor)
 
     def draw(self, batches: np.ndarray, expand: bool, camera: Camera,
-             look: Look, fade: np.ndarray | None = None) -> dict:
+             look: Look, fade: np.ndarray | None = None, ids: bool = False) -> dict:
         """Base meshes of the given batch indices (the bound frame block's camera). Each
         individual whose edges may get more than one segment (an upper bound of the control
         shader's factor from its longest posed edge at its box's distance) goes through the
@@ -78,10 +81,13 @@ class BasePass:
         ``fade`` (per batch index): batches in the impostor band drop that share of their
         pixels. Within the drawn batches, individuals wholly outside the frustum are skipped
         and so are those whose projected bounding diameter is below ``look.detail_pixels``
-        (meshes.rows_to_draw)."""
+        (meshes.rows_to_draw). ``ids``: the ID pass's programs, each species writing its
+        index in ``reef.species_ids`` (no fade: the ID pass draws no impostors)."""
         import moderngl
 
-        for prog in (*self.programs(look.wireframe), *self.programs(look.wireframe, True)):
+        used = self.programs(False, ids=True) if ids else (
+            *self.programs(look.wireframe), *self.programs(look.wireframe, True))
+        for prog in used:
             set_uniforms(prog, u_fixed_level=0.0, u_expand=1.0 if expand else 0.0, u_cull=1)
         self.ctx.patch_vertices = 9
         ppm = camera.projection()[1, 1] * camera.height / 2.0
@@ -98,7 +104,7 @@ class BasePass:
                 continue
             for value in np.unique(fades[mine]).tolist():
                 group = mine[fades[mine] == value]
-                prog_tess, prog_plain = self.programs(look.wireframe, value > 0.0)
+                prog_tess, prog_plain = self.programs(look.wireframe, value > 0.0, ids)
                 rows = buffers.rows_of(group)
                 inside, big = rows_to_draw(g, rows, planes, eye, ppm,
                                            sp.height_max if expand else 0.0,
@@ -122,7 +128,8 @@ class BasePass:
                     if not len(chosen):
                         continue
                     sp.uniforms(prog, expand)
-                    set_uniforms(prog, u_fade=float(value))
+                    set_uniforms(prog, u_fade=float(value), u_species_index=float(
+                        self.reef.species_ids.index(sp.sid)) if ids else 0.0)
                     i, t = buffers.draw_rows(chosen, prog, moderngl.TRIANGLES if plain
                                              else moderngl.PATCHES, plain)
                     out["instances"] += i

@@ -170,6 +170,8 @@ class SpeciesBuffers:
         self.row_sway: np.ndarray | None = None
         self.sway = ctx.buffer(np.zeros((n, 4), np.float32).tobytes(), dynamic=True)
         self.frame_sway = ctx.buffer(reserve=n * 16, dynamic=True)
+        # Each frame row's population index, for the ID pass (reefcli/render/ids.py).
+        self.frame_individual = ctx.buffer(reserve=n * 4, dynamic=True)
         self.cursor = 0  # rows written this frame
         self.ctx = ctx
         self._vaos = {}
@@ -185,11 +187,14 @@ class SpeciesBuffers:
                      "in_dom_uv")
             inst = self.frame_rows if per_frame else self.inst
             sway = self.frame_sway if per_frame else self.sway
+            content = [(self.vbo, *attrs), (inst, "4f 1f/i", "in_inst", "in_yaw"),
+                       (sway, "4f/i", "in_sway")]
+            ids = per_frame and program.get("in_individual", None) is not None
+            if ids:  # the ID pass's programs, which read no surface attributes
+                content.append((self.frame_individual, "1f/i", "in_individual"))
             self._vaos[key] = self.ctx.vertex_array(
-                program, [(self.vbo, *attrs), (inst, "4f 1f/i", "in_inst", "in_yaw"),
-                          (sway, "4f/i", "in_sway")],
-                index_buffer=self.tri_ibo if plain else self.ibo,
-                index_element_size=self.index_bytes)
+                program, content, index_buffer=self.tri_ibo if plain else self.ibo,
+                index_element_size=self.index_bytes, skip_errors=ids)
         return self._vaos[key]
 
     def rows_of(self, batches: np.ndarray) -> np.ndarray:
@@ -215,6 +220,8 @@ class SpeciesBuffers:
         sway = (self.row_sway[rows] if self.row_sway is not None
                 else np.zeros((len(rows), 4), np.float32))
         self.frame_sway.write(np.ascontiguousarray(sway).tobytes(), offset=first * 16)
+        self.frame_individual.write(g.individual[rows].astype(np.float32).tobytes(),
+                                    offset=first * 4)
         self.cursor += len(rows)
         starts = np.flatnonzero(np.r_[True, variants[1:] != variants[:-1]])
         counts = np.diff(np.r_[starts, len(rows)])
@@ -273,7 +280,7 @@ class SpeciesBuffers:
     def release(self) -> None:
         for obj in (*self._vaos.values(), self.vbo, self.ibo, self.tri_ibo, self.inst,
                     self.indirect, self.frame_rows, self.frame_commands, self.sway,
-                    self.frame_sway):
+                    self.frame_sway, self.frame_individual):
             obj.release()
 
 

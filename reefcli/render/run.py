@@ -29,6 +29,7 @@ class RenderArgs:
     camera: str | None = None
     size: str = "1920x1080"
     stats: Path | None = None
+    ids: Path | None = None  # the species-ID pass (reefcli/render/ids.py): FILE.exr + .json
     time: float = 0.0
     no_expand: bool = False
     wireframe: bool = False
@@ -112,6 +113,20 @@ def check(args: RenderArgs) -> None:
                         f"beside it) or a .gif (an animated GIF of the frames)")
     if args.frames == 1 and Path(args.out).suffix.lower() == ".gif":
         raise ReefError(f"--out {args.out}: a GIF needs --frames 2 or more")
+    if args.ids is not None:
+        check_parents(args.ids)
+        if Path(args.ids).suffix.lower() != ".exr":
+            raise ReefError(f"--ids {args.ids}: expected an .exr file (the legend goes "
+                            f"beside it as .json)")
+        if args.frames != 1:
+            raise ReefError(f"--ids {args.ids}: the ID pass is of one frame; give --frames 1")
+        if args.no_expand:
+            raise ReefError(f"--ids {args.ids}: the ID pass is of the full frame; drop "
+                            f"--no-expand")
+        legend = Path(args.ids).with_suffix(".json")
+        if args.stats is not None and Path(args.stats).resolve() == legend.resolve():
+            raise ReefError(f"--stats {args.stats}: --ids writes its legend there; give the "
+                            f"stats another name")
 
 
 def frame_paths(out: Path, frames: int) -> list[Path]:
@@ -134,6 +149,10 @@ def run(args: RenderArgs, report: Reporter) -> Result:
     width, height = parse_size(args.size)
     t0 = time.perf_counter()
     index = TileIndex.of_workspace(args.work)
+    if index is not None and args.ids is not None:
+        raise ReefError(f"--ids {args.ids}: {args.work} is a tiled workspace, whose "
+                        f"individuals are numbered tile by tile; render the ID pass of a "
+                        f"tile's workspace, {args.work}/tiles/<tile>")
     reef = load_reef(args.work) if index is None else None
     look = Look(lod_colors=args.lod_colors, wireframe=args.wireframe)
     name, camera = resolve_camera(args, reef, width, height, visibility_m(look), index)
@@ -163,6 +182,7 @@ def run(args: RenderArgs, report: Reporter) -> Result:
                 images.append(frame.image)
                 advance(f"t = {when:.2f} s")
         gpu_bytes = renderer.gpu_bytes()
+        id_stats = _ids(args, renderer, camera, look) if args.ids is not None else None
     outputs = _write(args, images)
     motion = None if source is None else {
         "control_points": source.layout.n_points, "fish": len(source.layout.fish_individual),
@@ -172,11 +192,22 @@ def run(args: RenderArgs, report: Reporter) -> Result:
                         "pitch": camera.pitch, "fov": camera.fov, "far": camera.far},
              "time_s": args.time, "frames": args.frames, "fps": args.fps,
              "gpu_bytes": gpu_bytes, "load_s": load_s, "upload_s": upload_s,
-             "dynamics": motion}
+             "dynamics": motion, **({"ids": id_stats} if id_stats is not None else {})}
     if args.stats:
         write_text(args.stats, json.dumps(stats, indent=2) + "\n")
     return Result({"out": str(args.out), "written": [str(p) for p in outputs], **stats},
                   summary)
+
+
+def _ids(args: RenderArgs, renderer, camera, look) -> dict:
+    """The ID pass written, and what it shows (reefcli/render/ids.py, ids_figures)."""
+    from reefcli.render.ids import ids_figures, render_ids, write_ids
+
+    t = time.perf_counter()
+    ids = render_ids(renderer, camera, look, args.time)
+    legend = write_ids(args.ids, ids, renderer.reef)
+    return {"file": str(args.ids), "legend": str(legend), **ids_figures(ids),
+            "seconds": time.perf_counter() - t}
 
 
 def _motion(args: RenderArgs, renderer, reef, camera, index):

@@ -71,28 +71,30 @@ class Terrain:
         self.quality = float(quality)
         self._arrays = {}  # wireframe? -> vertex array of the patches for that program
 
-    def _program(self, wireframe: bool):
+    def _program(self, wireframe: bool, ids: bool = False):
         stages = ("VERTEX_SHADER", "TESS_CONTROL_SHADER", "TESS_EVALUATION_SHADER",
-                  "FRAGMENT_SHADER") + (("GEOMETRY_SHADER",) if wireframe else ())
-        prog = load_program(self.ctx, "terrain", {"WIREFRAME": 1} if wireframe else None,
-                            stages=stages)
-        if wireframe not in self._arrays:
-            self._arrays[wireframe] = self.ctx.vertex_array(
+                  "FRAGMENT_SHADER") + (("GEOMETRY_SHADER",) if wireframe and not ids else ())
+        defines = {"ID_PASS": 1} if ids else ({"WIREFRAME": 1} if wireframe else None)
+        prog = load_program(self.ctx, "terrain", defines, stages=stages)
+        key = "ids" if ids else wireframe
+        if key not in self._arrays:
+            self._arrays[key] = self.ctx.vertex_array(
                 prog, [(self.vbo, "2f 2f", "in_xy", "in_zrange")])
-        return prog, self._arrays[wireframe]
+        return prog, self._arrays[key]
 
     @property
     def nbytes(self) -> int:
         return self.vbo.size + self.depth.nbytes
 
-    def draw(self, wireframe: bool = False, quality_scale: float = 1.0) -> None:
+    def draw(self, wireframe: bool = False, quality_scale: float = 1.0,
+             ids: bool = False) -> None:
         """``quality_scale``: edges that many times longer on screen (coarser) than the
-        terrain's own quality."""
+        terrain's own quality; ``ids``: the ID pass's variant (reefcli/render/ids.py)."""
         import moderngl
 
         if not self.n_patches:
             return
-        prog, vao = self._program(wireframe)
+        prog, vao = self._program(wireframe, ids)
         self.texture.use(1)
         set_uniforms(prog, u_depth=1, u_map_size=self.size_m, u_map_corner=self.corner_m,
                      u_texel=(1.0 / self.depth.shape[1], 1.0 / self.depth.shape[0]),

@@ -107,14 +107,16 @@ class TipPass:
         self.motion = None
         self._no_motion = ctx.buffer(np.full(4, 0xFFFFFFFF, np.uint32))
         self._capture = None  # draw_range's buffers, made on first use
+        self._ids = None  # draw_ids's buffers and vertex arrays, made on first use
 
     # -- pieces the cullers share ------------------------------------------------------------
-    def draw_vertex_array(self, stream_buffer):
-        """Atlas vertices per vertex, the instance index from ``stream_buffer`` per instance."""
+    def draw_vertex_array(self, stream_buffer, program=None):
+        """Atlas vertices per vertex, the instance index from ``stream_buffer`` per instance
+        (for the pass's program, or ``program``: the ID pass's)."""
         return self.ctx.vertex_array(
-            self.program, [(self.vbo, "3f 3f 8x", "in_position", "in_normal"),
-                           (stream_buffer, "1u/i", "in_instance")],
-            self.ibo, index_element_size=4)
+            program or self.program, [(self.vbo, "3f 3f 8x", "in_position", "in_normal"),
+                                      (stream_buffer, "1u/i", "in_instance")],
+            self.ibo, index_element_size=4, skip_errors=True)
 
     def reset_commands(self, stream_stride: int) -> None:
         """Commands rewritten on the GPU from the atlas ranges, visible counts zeroed."""
@@ -188,6 +190,49 @@ class TipPass:
         runs = [(0, n)] if types is None else _runs(np.asarray(types, bool))
         for lod, vao in enumerate(self._culled.vertex_arrays):
             _set(program, "u_lod", lod)
+            for first, count in runs:
+                vao.render_indirect(self.commands, ctx.TRIANGLES, count=count,
+                                    first=lod * n + first)
+
+    def draw_ids(self, camera, time: float, look: Look | None, type_species: np.ndarray,
+                 owner: np.ndarray, types: np.ndarray | None = None) -> None:
+        """Pass 2 of the ID pass (reefcli/render/ids.py) over the last cull's streams: each
+        tip writes its type's legend index (``type_species``, a float per tip type) and its
+        owner's population index (``owner``, per instance)."""
+        if self._culled is None:
+            self.cull(camera)
+        ctx, lods = self.ctx, self.atlas.lods
+        program = load_program(ctx, "tips", {"LODS": lods, "ID_PASS": 1})
+        if self._ids is None:
+            self._ids = {"owner": ctx.buffer(np.ascontiguousarray(owner, np.uint32).tobytes()
+                                             or bytes(4)),
+                         "species": ctx.buffer(np.ascontiguousarray(type_species, np.float32)
+                                               .tobytes() or bytes(4)), "vaos": {}}
+        ids = self._ids
+        culler = self._culled
+        if id(culler) not in ids["vaos"]:
+            streams = culler.streams if isinstance(culler.streams, list) else \
+                [culler.streams] * lods
+            made = {}
+            ids["vaos"][id(culler)] = [made.setdefault(id(s), self.draw_vertex_array(s, program))
+                                       for s in streams]
+        self.bind_frame(camera, time, look)
+        _set(program, "u_sway", self.sway)
+        _set(program, "u_sway_hz", self.sway_hz)
+        _set(program, "u_current", self.current)
+        _set(program, "u_motion", 1 if self.motion else 0)
+        if self.motion:
+            self.motion.bind()
+        else:
+            for binding in (7, 8, 9, 10):
+                self._no_motion.bind_to_storage_buffer(binding)
+        self.instance_buffer.bind_to_storage_buffer(0)
+        ids["owner"].bind_to_storage_buffer(11)
+        ids["species"].bind_to_storage_buffer(12)
+        ctx.enable(ctx.DEPTH_TEST)
+        n = self.atlas.types
+        runs = [(0, n)] if types is None else _runs(np.asarray(types, bool))
+        for lod, vao in enumerate(ids["vaos"][id(culler)]):
             for first, count in runs:
                 vao.render_indirect(self.commands, ctx.TRIANGLES, count=count,
                                     first=lod * n + first)
@@ -277,6 +322,12 @@ class TipPass:
             for name in ("vao", "stream", "commands"):
                 if self._capture[name] is not None:
                     self._capture[name].release()
+        if self._ids is not None:
+            for vaos in self._ids["vaos"].values():
+                for vao in {id(v): v for v in vaos}.values():
+                    vao.release()
+            self._ids["owner"].release()
+            self._ids["species"].release()
         for obj in (self.vbo, self.ibo, self.instance_buffer, self.bounds, self.ranges,
                     self.colors, self.commands, self.frame):
             obj.release()
