@@ -56,13 +56,24 @@ class Picker:
         return p[:3] / p[3]
 
     def pick(self, camera: Camera, depth: np.ndarray, xy: tuple[float, float],
-             window: tuple[int, int], shown: np.ndarray | None = None) -> dict:
-        """``shown`` (bool per reef.species): only those species can be hit (the filter)."""
+             window: tuple[int, int], shown: np.ndarray | None = None, ids=None) -> dict:
+        """``shown`` (bool per reef.species): only those species can be hit (the filter).
+        ``ids``: the frame's ID pass (reefcli.render.ids.IdImage, drawn with the same
+        filter), which names the individual at the pixel exactly; without it the
+        individual is found by its posed box around the point."""
         point = self.world_point(camera, depth, xy, window)
         out = {"pixel": [float(xy[0]), float(xy[1])]}
         if point is None:
             return {**out, "hit": "water"}
-        return self.pick_point(point, shown, out)
+        if ids is None:
+            return self.pick_point(point, shown, out)
+        h, w = ids.individual.shape
+        col = int(np.clip(np.floor(xy[0] * w / window[0]), 0, w - 1))
+        row = int(np.clip(np.floor(xy[1] * h / window[1]), 0, h - 1))
+        who = int(ids.individual[row, col])
+        out["position"] = [round(float(v), 4) for v in point]
+        out["environment"] = self.environment_at(point[0], point[1])
+        return self.describe(who, out) if who >= 0 else {**out, "hit": "seabed"}
 
     def pick_point(self, point: np.ndarray, shown: np.ndarray | None, out: dict) -> dict:
         """What lies at ``point`` (the reef's frame): an individual, or the seabed."""
@@ -88,7 +99,10 @@ class Picker:
         if not len(rows):
             return {**out, "hit": "seabed"}
         volume = np.prod(self.hi[rows] - self.lo[rows], axis=1)
-        i = int(self.individual[rows[int(np.argmin(volume))]])
+        return self.describe(int(self.individual[rows[int(np.argmin(volume))]]), out)
+
+    def describe(self, i: int, out: dict) -> dict:
+        """The hit on individual ``i`` (a population index), added to ``out``."""
         pop, reef = self.reef.pop, self.reef
         sid = reef.species_ids[int(pop.species[i])]
         look = reef.looks.get(sid)

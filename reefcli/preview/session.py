@@ -220,11 +220,25 @@ class Session:
 
     # -- what the frame shows ------------------------------------------------------------------
     def pick(self, xy) -> dict:
+        """What the last frame shows at window pixel ``xy``: read from the frame's depth
+        and, for a reef in one piece, its ID pass (reefcli/render/ids.py)."""
+        from reefcli.preview.state import look_for
+
         size = (self.last_camera.width, self.last_camera.height)
         depth = self.renderer.frame_targets(size).depth.read()
         depth = np.frombuffer(depth, np.float32).reshape(size[1], size[0])[::-1]
+        ids = None
+        if self.tiles is None and not self.toggles.base_only:
+            from reefcli.render.ids import render_ids
+
+            ids = render_ids(self.renderer, self.last_camera,
+                             look_for(self.toggles, self.last_moving), self.clock,
+                             species=self.filter.mask(), tips=self.toggles.tips,
+                             terrain=self.toggles.terrain)
+            self.ctx.screen.use()  # the ID pass bound its own target
+        extra = {} if ids is None else {"ids": ids}
         self.last_pick = self.picker.pick(self.last_camera, depth, xy, self.window.size,
-                                          self.filter.mask())
+                                          self.filter.mask(), **extra)
         return self.last_pick
 
     def screenshot(self, path: Path) -> Path:
