@@ -145,7 +145,9 @@ def variant_edge_max(arrays: dict) -> np.ndarray:
 class SpeciesBuffers:
     """One species' geometry on the GPU and its vertex array for a program."""
 
-    def __init__(self, ctx, geom: SpeciesGeometry, program, plain_program):
+    def __init__(self, ctx, geom: SpeciesGeometry, program, plain_program,
+                 tints: np.ndarray | None = None):
+        """``tints``: (n, 3) each row's colour multiplier (ReefData.tints; default 1)."""
         self.geom = geom
         self.vbo = ctx.buffer(geom.vertices.tobytes() or bytes(56))
         # Indices are local to a variant (the commands' base vertex adds its first vertex),
@@ -172,6 +174,12 @@ class SpeciesBuffers:
         self.frame_sway = ctx.buffer(reserve=n * 16, dynamic=True)
         # Each frame row's population index, for the ID pass (reefcli/render/ids.py).
         self.frame_individual = ctx.buffer(reserve=n * 4, dynamic=True)
+        # Each row's colour multiplier (the individual's own colour), in the batch order and
+        # per frame.
+        self.row_tint = (np.ones((len(geom.instances), 3), np.float32) if tints is None
+                         else np.ascontiguousarray(tints, np.float32))
+        self.tint = ctx.buffer(self.row_tint.tobytes() or bytes(12))
+        self.frame_tint = ctx.buffer(reserve=n * 12, dynamic=True)
         self.cursor = 0  # rows written this frame
         self.ctx = ctx
         self._vaos = {}
@@ -192,6 +200,9 @@ class SpeciesBuffers:
             ids = per_frame and program.get("in_individual", None) is not None
             if ids:  # the ID pass's programs, which read no surface attributes
                 content.append((self.frame_individual, "1f/i", "in_individual"))
+            if program.get("in_tint", None) is not None:
+                content.append((self.frame_tint if per_frame else self.tint, "3f/i",
+                                "in_tint"))
             self._vaos[key] = self.ctx.vertex_array(
                 program, content, index_buffer=self.tri_ibo if plain else self.ibo,
                 index_element_size=self.index_bytes, skip_errors=ids)
@@ -222,6 +233,8 @@ class SpeciesBuffers:
         self.frame_sway.write(np.ascontiguousarray(sway).tobytes(), offset=first * 16)
         self.frame_individual.write(g.individual[rows].astype(np.float32).tobytes(),
                                     offset=first * 4)
+        self.frame_tint.write(np.ascontiguousarray(self.row_tint[rows]).tobytes(),
+                              offset=first * 12)
         self.cursor += len(rows)
         starts = np.flatnonzero(np.r_[True, variants[1:] != variants[:-1]])
         counts = np.diff(np.r_[starts, len(rows)])
@@ -280,7 +293,7 @@ class SpeciesBuffers:
     def release(self) -> None:
         for obj in (*self._vaos.values(), self.vbo, self.ibo, self.tri_ibo, self.inst,
                     self.indirect, self.frame_rows, self.frame_commands, self.sway,
-                    self.frame_sway, self.frame_individual):
+                    self.frame_sway, self.frame_individual, self.tint, self.frame_tint):
             obj.release()
 
 

@@ -49,6 +49,29 @@ class ReefData:
     instances: dict[str, np.ndarray] | None = None  # bake/instances.npz
     source: Path | None = None
     baked: object = None  # the BakedWorkspace it was read from (the dynamics read it too)
+    seed: int = 0  # the simulation's seed: each individual's colour is drawn from it
+    _tints: np.ndarray | None = field(default=None, repr=False)
+
+    def tints(self) -> np.ndarray:
+        """(N, 3) float32: each individual's colour as a linear multiplier of its species'
+        (reefcli.colors.individual_tints, from its species file's material.variation, its
+        id, vigor and age); 1 for a species without a file (a reef put together in code)."""
+        if self._tints is None:
+            from reefcli.colors import individual_tints
+
+            pop = self.pop
+            out = np.ones((len(pop.x), 3), np.float32)
+            by_id = {sp.id: sp for sp in (getattr(self.baked, "species", None) or [])}
+            for k, sid in enumerate(self.species_ids):
+                sp = by_id.get(sid)
+                sel = np.flatnonzero(pop.species == k)
+                if sp is None or not len(sel):
+                    continue
+                m = sp.material
+                out[sel] = individual_tints(m.color, m.variation, self.seed, pop.id[sel],
+                                            pop.vigor[sel], pop.age[sel])
+            self._tints = out
+        return self._tints
 
     # -- per individual ---------------------------------------------------------------------
     def species_members(self, sid: str) -> np.ndarray:
@@ -127,8 +150,9 @@ def load_reef(work: str | Path) -> ReefData:
     for sp in baked.species:
         looks[sp.id] = SpeciesLook(tuple(srgb_to_linear(sp.material.rgb).tolist()),
                                    sp.material.roughness, sp.name)
+    seed = (baked.ws.manifest().get("stages", {}).get("simulate") or {}).get("seed") or 0
     return ReefData(decoded=baked.decoded, species=sorted(baked.decoded), pop=baked.pop,
                     species_ids=list(baked.species_ids), z=baked.z, source=baked.ws.root,
                     batches=baked.batches, depth=baked.depth, pixel_size=baked.pixel_size,
                     skins=skins, looks=looks, atlas=baked.atlas, instances=baked.instances,
-                    baked=baked)
+                    baked=baked, seed=int(seed))

@@ -42,7 +42,8 @@ class SpeciesDraw:
                 del geometry_cache[old]  # one entry per species: the latest
             geometry_cache[key] = geom
         self.geom = geom
-        self.buffers = SpeciesBuffers(ctx, self.geom, *program)
+        tints = reef.tints()[geom.individual] if len(geom.individual) else None
+        self.buffers = SpeciesBuffers(ctx, self.geom, *program, tints=tints)
         skin = reef.skins.get(sid)
         look = reef.looks.get(sid)
         if skin is not None and skin.param is not None:

@@ -122,11 +122,28 @@ class Ecology(_Strict):
         return self
 
 
+class ColorVariation(_Strict):
+    """How far one colony's colour strays from the species' (each drawn uniformly in
+    +-range per individual, from the seed and its id), and how much paler a stressed or a
+    young colony is (docs/species.md#colour)."""
+
+    hue_deg: float = Field(6.0, ge=0, le=180, description="Hue range, degrees either way.")
+    saturation: float = Field(0.15, ge=0, le=1,
+                              description="Saturation range, a share either way.")
+    value: float = Field(0.12, ge=0, le=1, description="Value range, a share either way.")
+    stress_pale: float = Field(0.35, ge=0, le=1, description=(
+        "Share of the way to a bleached white at vigor 0 (none from vigor 0.5 up)."))
+    young_pale: float = Field(0.15, ge=0, le=1, description=(
+        "Share of the way to white of a new recruit, fading over its first 10 steps."))
+
+
 class Material(_Strict):
     """Look of the species in plots and previews (the bake stage adds textures)."""
 
     color: str = Field(description="Base colour as #rrggbb.")
     roughness: float = Field(0.6, ge=0, le=1)
+    variation: ColorVariation = Field(default_factory=ColorVariation,
+                                      description="Colour from colony to colony.")
 
     @property
     def rgb(self) -> tuple[float, float, float]:
