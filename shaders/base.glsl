@@ -25,6 +25,8 @@ in vec4 in_sway;   // per instance: the dynamics' sway (reefcli/render/motion_gp
                    // base bends by xyz * (h / w)^2 at height h over it; w = 0: still
 #ifdef ID_PASS
 in float in_individual;  // per instance: its population index
+#else
+in vec3 in_tint;         // per instance: its colour, a multiplier of the species' (linear)
 #endif
 
 // Fish swim (u_swim.w = 1): a body wave along the body's +x axis (mesh units), lateral
@@ -55,6 +57,8 @@ out float te_level;
 out float te_height;
 #ifdef ID_PASS
 flat out float te_individual;
+#else
+flat out vec3 te_tint;
 #endif
 #else
 out vec3 v_pos;
@@ -66,6 +70,8 @@ out float v_scale;
 flat out int v_id;
 #ifdef ID_PASS
 flat out float v_individual;
+#else
+flat out vec3 v_tint;
 #endif
 #endif
 
@@ -95,6 +101,8 @@ void main() {
     te_height = h;
 #ifdef ID_PASS
     te_individual = in_individual;
+#else
+    te_tint = in_tint;
 #endif
     gl_Position = u_view_proj * vec4(pos, 1.0);
 #else
@@ -107,6 +115,8 @@ void main() {
     v_id = gl_VertexID;
 #ifdef ID_PASS
     v_individual = in_individual;
+#else
+    v_tint = in_tint;
 #endif
 #endif
 }
@@ -133,6 +143,9 @@ flat in int v_id[];
 #ifdef ID_PASS
 flat in float v_individual[];
 patch out float p_individual;
+#else
+flat in vec3 v_tint[];
+patch out vec3 p_tint;
 #endif
 
 out vec3 c_pos[];
@@ -199,6 +212,8 @@ void main() {
 #endif
 #ifdef ID_PASS
     p_individual = v_individual[0];
+#else
+    p_tint = v_tint[0];
 #endif
 
     for (int e = 0; e < 3; ++e) {
@@ -245,6 +260,9 @@ patch in ivec3 p_corner_ids;
 #ifdef ID_PASS
 patch in float p_individual;
 flat out float te_individual;
+#else
+patch in vec3 p_tint;
+flat out vec3 te_tint;
 #endif
 
 uniform sampler2D u_param;  // rgb: offset direction in the tangent frame, a: metres
@@ -291,6 +309,8 @@ void main() {
     te_height = h;
 #ifdef ID_PASS
     te_individual = p_individual;
+#else
+    te_tint = p_tint;
 #endif
 #ifdef EXPAND_CAPTURE
     te_coord = w;
@@ -404,8 +424,9 @@ in vec3 te_normal;
 in vec2 te_uv;
 in float te_level;
 in float te_height;
+flat in vec3 te_tint;
 layout(location = 0) out vec4 f_color;
 
-void main() { f_color = base_material(te_pos, te_normal, te_uv, te_level, te_height); }
+void main() { f_color = base_material(te_pos, te_normal, te_uv, te_level, te_height, te_tint); }
 #endif
 #endif

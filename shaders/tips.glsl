@@ -56,12 +56,19 @@ flat out uint v_type;
 #ifdef ID_PASS
 layout(std430, binding = 11) readonly buffer TipOwners { uint tip_owner[]; };
 flat out float v_owner;
+#else
+// Per instance, its owner's colour as a multiplier of the species' (reefcli/colors.py): a
+// polyp takes the tint of the colony it grows on.
+layout(std430, binding = 13) readonly buffer TipTints { vec4 tip_tint[]; };
+flat out vec3 v_tint;
 #endif
 
 void main() {
     TipInstance t = tip_inst[in_instance];
 #ifdef ID_PASS
     v_owner = float(tip_owner[in_instance]);
+#else
+    v_tint = tip_tint[in_instance].rgb;
 #endif
     vec4 q = tip_quat(t);
     vec3 axis = quat_rotate(q, vec3(0.0, 0.0, 1.0));
@@ -109,6 +116,9 @@ in vec3 v_world;
 in vec3 v_normal;
 in float v_height;
 flat in uint v_type;
+#ifndef ID_PASS
+flat in vec3 v_tint;
+#endif
 
 uniform int u_lod;
 
@@ -124,7 +134,7 @@ void main() {
     // Tips are thin open shells seen from both sides.
     vec3 n = normalize(gl_FrontFacing ? v_normal : -v_normal);
     // A little darker towards the base, where neighbours shade it.
-    vec3 albedo = tip_color[v_type].rgb * mix(0.7, 1.0, v_height);
+    vec3 albedo = tip_color[v_type].rgb * v_tint * mix(0.7, 1.0, v_height);
 #ifdef CAPTURE_ALBEDO
     f_color = vec4(albedo, 1.0);
     return;

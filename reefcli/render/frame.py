@@ -96,8 +96,11 @@ class Renderer:
             look = reef.looks.get(sid)
             colors.append(look.color if look else (0.86, 0.58, 0.62))
         # Tips under a pixel across are dropped in pass 1: below the image's resolution.
+        owner = np.asarray(reef.instances.get("individual", np.zeros(0)), np.int64)
+        tints = reef.tints()[owner] if len(owner) == len(reef.instances["scale"]) else None
         return TipPass(self.ctx, reef.atlas, reef.instances,
-                       type_colors=np.asarray(colors, np.float32), min_pixels=TIP_MIN_PIXELS)
+                       type_colors=np.asarray(colors, np.float32), min_pixels=TIP_MIN_PIXELS,
+                       tints=tints)
 
     def _tip_offsets(self) -> np.ndarray | None:
         """Per batch, where its tip instances start ((B + 1,), bake sorts the instances by

@@ -48,7 +48,8 @@ class TipPass:
     def __init__(self, ctx, atlas: dict | Atlas, instances: dict | Instances, *,
                  method: str = "compute", sway: float = 0.05, sway_hz: float = 0.35,
                  current: tuple[float, float] = (1.0, 0.0), type_colors=None,
-                 local_append: bool = True, min_pixels: float = 0.0):
+                 local_append: bool = True, min_pixels: float = 0.0, tints=None):
+        """``tints``: (N, 3) per instance, its owner's colour multiplier (default 1)."""
         if method not in CULLERS:
             raise ReefError(f"tip culling method {method!r}: expected one of "
                             f"{', '.join(CULLERS)}")
@@ -96,6 +97,10 @@ class TipPass:
         self.bounds = ctx.buffer(self.atlas.bound_radius)
         self.ranges = ctx.buffer(ranges)
         self.colors = ctx.buffer(colors)
+        tint4 = np.ones((max(self.count, 1), 4), np.float32)
+        if tints is not None and self.count:
+            tint4[:, :3] = np.asarray(tints, np.float32).reshape(self.count, 3)
+        self.tints = ctx.buffer(tint4)
         self.commands = ctx.buffer(reserve=20 * self.streams)
         self.frame = ctx.buffer(reserve=FRAME_BLOCK_BYTES)
         self.reset_program = load_program(ctx, "tips_cull", {
@@ -185,6 +190,7 @@ class TipPass:
                 self._no_motion.bind_to_storage_buffer(binding)
         self.instance_buffer.bind_to_storage_buffer(0)
         self.colors.bind_to_storage_buffer(6)
+        self.tints.bind_to_storage_buffer(13)
         ctx.enable(ctx.DEPTH_TEST)
         n = self.atlas.types
         runs = [(0, n)] if types is None else _runs(np.asarray(types, bool))
@@ -283,6 +289,7 @@ class TipPass:
         _set(program, "u_sway", 0.0)
         self.instance_buffer.bind_to_storage_buffer(0)
         self.colors.bind_to_storage_buffer(6)
+        self.tints.bind_to_storage_buffer(13)
         cap["vao"].render_indirect(cap["commands"], self.ctx.TRIANGLES, count=cap["draws"])
         return cap["drawn"]
 
@@ -329,7 +336,7 @@ class TipPass:
             self._ids["owner"].release()
             self._ids["species"].release()
         for obj in (self.vbo, self.ibo, self.instance_buffer, self.bounds, self.ranges,
-                    self.colors, self.commands, self.frame):
+                    self.colors, self.tints, self.commands, self.frame):
             obj.release()
 
 
