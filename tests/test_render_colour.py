@@ -69,7 +69,7 @@ def test_the_species_file_sets_the_ranges(tmp_path):
     assert (v.hue_deg, v.value, v.saturation) == (25, 0.3, ColorVariation().saturation)
     data["material"]["variation"] = {"hue_deg": 200}
     good.write_text(yaml.safe_dump(data))
-    with pytest.raises(ReefError, match="material.variation.hue_deg"):
+    with pytest.raises(ReefError, match=r"material\.variation\.hue_deg"):
         load_model(good, Species)
 
 

@@ -59,7 +59,7 @@ def test_seabed_and_open_water_where_the_frame_shows_them(gl_ctx, scene):
     (impostors off, as the ID pass) has no surface, the seabed where it has no sealife."""
     from reefcli.render.ids import OPEN_WATER, SEABED, ids_figures, render_ids
 
-    reef, renderer = scene
+    _reef, renderer = scene
     camera = Camera((2.0, 2.0, -1.0), 45.0, -8.0, 60.0, *SIZE, far=60.0)
     frame = renderer.render(camera, 0.0, Look(), keep_hdr=True, impostors=False)
     ids = render_ids(renderer, camera, Look())

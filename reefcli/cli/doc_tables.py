@@ -58,7 +58,10 @@ def _default(field) -> str:
     from pydantic_core import PydanticUndefined
 
     if field.default_factory is not None:
-        return f"`{json.dumps(field.default_factory())}`"
+        made = field.default_factory()
+        if isinstance(made, BaseModel):
+            return "(section defaults)"
+        return f"`{json.dumps(made)}`"
     if field.default is PydanticUndefined:
         return "**required**"
     if isinstance(field.default, BaseModel):
@@ -85,17 +88,20 @@ def fields_table(model, prefix: str = "") -> str:
     return "\n".join(lines)
 
 
-def _section_tables(model) -> str:
-    """The top-level fields of ``model``, then one table per nested section."""
+def _section_tables(model, prefix: str = "") -> str:
+    """The top-level fields of ``model``, then one table per nested section (and theirs)."""
     from pydantic import BaseModel
 
-    out = [fields_table(model)]
+    out = [fields_table(model, prefix)] if not prefix else []
     for name, field in model.model_fields.items():
         ann = field.annotation
         if isinstance(ann, type) and issubclass(ann, BaseModel):
             doc = paragraphs(ann.__doc__)
-            out += [f"Section `{name}`" + (f": {doc}" if doc else ":"),
-                    fields_table(ann, prefix=f"{name}.")]
+            out += [f"Section `{prefix}{name}`" + (f": {doc}" if doc else ":"),
+                    fields_table(ann, prefix=f"{prefix}{name}.")]
+            inner = _section_tables(ann, f"{prefix}{name}.")
+            if inner:
+                out.append(inner)
     return "\n\n".join(out)
 
 
