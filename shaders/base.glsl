@@ -10,7 +10,7 @@
 // tessellated triangles to a storage buffer instead of rasterising them (tests); rendering
 // loads every stage but the geometry one. ID_PASS (reefcli/render/ids.py) writes, instead of
 // a colour, the species' index in the legend and the individual's population index (exact
-// floats below 2^24) of every pixel.
+// floats below 2^24) of every pixel; DEPTH_ONLY draws depth alone (the shadow map).
 #include "frame.glsl"
 
 #if defined(VERTEX_SHADER)
@@ -412,6 +412,9 @@ void main() {
     vec4 c = base_material(w_pos, w_normal, w_uv, w_level, w_height);
     f_color = vec4(wire_color(c.rgb, w_bary), 1.0);
 }
+#elif defined(DEPTH_ONLY)
+// The shadow map (reefcli/render/shadows.py): depth alone, nothing shaded.
+void main() {}
 #elif defined(ID_PASS)
 flat in float te_individual;
 uniform float u_species_index;  // the species' index in the legend

@@ -269,6 +269,9 @@ def render(
     wireframe: Annotated[bool, typer.Option(help="Draw triangle edges.")] = False,
     lod_colors: Annotated[bool, typer.Option(
         help="Colour by level of detail (tessellation factor, tip LOD, impostor).")] = False,
+    shadows: Annotated[bool, typer.Option(
+        "--shadows/--no-shadows", help="The sun's shadows, cast by the colonies near the "
+        "camera (docs/render.md).")] = True,
     quiet: Quiet = False,
     json: Json = False,
 ) -> None:
@@ -279,7 +282,7 @@ def render(
     report = Reporter(quiet, json)
     args = render.Args(work=work, out=out, view=view, camera=camera, size=size, stats=stats,
                        ids=ids, time=time, no_expand=no_expand, wireframe=wireframe,
-                       lod_colors=lod_colors, frames=frames, fps=fps,
+                       lod_colors=lod_colors, shadows=shadows, frames=frames, fps=fps,
                        motion=motion_source if dynamics else None)
     report.result(render.run(args, report))
 

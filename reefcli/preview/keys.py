@@ -20,6 +20,7 @@ BINDINGS: dict[str, tuple[str, str]] = {
     "c": ("caustics", "water: caustics"),
     "g": ("god_rays", "water: god rays"),
     "n": ("snow", "water: marine snow"),
+    "j": ("shadows", "the sun's shadows"),
     "y": ("filter_mode", "species filter: all / only one / all but one / none"),
     "left_bracket": ("filter_previous", "species filter: previous species"),
     "right_bracket": ("filter_next", "species filter: next species"),

@@ -36,6 +36,7 @@ class Toggles:
     caustics: bool = True
     god_rays: bool = True
     snow: bool = True
+    shadows: bool = True
     paused: bool = False
     dynamics: bool = True
 
@@ -113,10 +114,11 @@ class FrameRate:
 def look_for(toggles: Toggles, moving: bool) -> Look:
     look = Look(fog=toggles.fog, caustics=toggles.caustics, god_rays=toggles.god_rays,
                 snow=toggles.snow, lod_colors=toggles.lod_colors,
-                wireframe=toggles.wireframe)
-    if moving:
+                wireframe=toggles.wireframe, shadows=toggles.shadows)
+    if moving:  # the moving frames leave the shadows out: the still frame has them
         look = replace(look, quality=look.quality * MOVING_QUALITY,
-                       detail_pixels=max(look.detail_pixels, MOVING_DETAIL_PIXELS))
+                       detail_pixels=max(look.detail_pixels, MOVING_DETAIL_PIXELS),
+                       shadows=False)
     return look
 
 

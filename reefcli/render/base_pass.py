@@ -45,12 +45,16 @@ class BasePass:
             for bi, edge in sp.geom.batch_edge_max.items():
                 self.batch_edge[bi] = edge
 
-    def programs(self, wireframe: bool, fade: bool = False, ids: bool = False):
+    def programs(self, wireframe: bool, fade: bool = False, ids: bool = False,
+                 depth: bool = False):
         """(tessellated, plain) base programs: with ``fade`` the variants that dither a
         batch out in the impostor band, with ``wireframe`` the shader-drawn wireframe ones
         (include/wireframe.glsl says why not polygon-mode lines; they always can fade),
-        with ``ids`` the ID pass's (reefcli/render/ids.py)."""
-        if ids:
+        with ``ids`` the ID pass's (reefcli/render/ids.py), with ``depth`` the shadow map's
+        (depth alone)."""
+        if depth:
+            defines, extra = {"DEPTH_ONLY": 1}, ()
+        elif ids:
             defines, extra = {"ID_PASS": 1}, ()
         elif wireframe:
             defines, extra = {"WIREFRAME": 1, "LOD_FADE": 1}, ("GEOMETRY_SHADER",)
@@ -73,7 +77,8 @@ class BasePass:
         return np.clip(np.ceil(px / look.quality), 1.0, look.max_factor)
 
     def draw(self, batches: np.ndarray, expand: bool, camera: Camera,
-             look: Look, fade: np.ndarray | None = None, ids: bool = False) -> dict:
+             look: Look, fade: np.ndarray | None = None, ids: bool = False,
+             depth: bool = False) -> dict:
         """Base meshes of the given batch indices (the bound frame block's camera). Each
         individual whose edges may get more than one segment (an upper bound of the control
         shader's factor from its longest posed edge at its box's distance) goes through the
@@ -82,10 +87,11 @@ class BasePass:
         pixels. Within the drawn batches, individuals wholly outside the frustum are skipped
         and so are those whose projected bounding diameter is below ``look.detail_pixels``
         (meshes.rows_to_draw). ``ids``: the ID pass's programs, each species writing its
-        index in ``reef.species_ids`` (no fade: the ID pass draws no impostors)."""
+        index in ``reef.species_ids`` (no fade: the ID pass draws no impostors); ``depth``:
+        depth alone (the shadow map)."""
         import moderngl
 
-        used = self.programs(False, ids=True) if ids else (
+        used = self.programs(False, ids=ids, depth=depth) if ids or depth else (
             *self.programs(look.wireframe), *self.programs(look.wireframe, True))
         for prog in used:
             set_uniforms(prog, u_fixed_level=0.0, u_expand=1.0 if expand else 0.0, u_cull=1)
@@ -104,7 +110,7 @@ class BasePass:
                 continue
             for value in np.unique(fades[mine]).tolist():
                 group = mine[fades[mine] == value]
-                prog_tess, prog_plain = self.programs(look.wireframe, value > 0.0, ids)
+                prog_tess, prog_plain = self.programs(look.wireframe, value > 0.0, ids, depth)
                 rows = buffers.rows_of(group)
                 inside, big = rows_to_draw(g, rows, planes, eye, ppm,
                                            sp.height_max if expand else 0.0,

@@ -36,6 +36,7 @@ from reefcli.render.meshes import boxes_in_frustum
 from reefcli.render.pass_frame import FrameBlock, FrameClock, FrameTargets, PassFrame
 from reefcli.render.post_passes import GodRaysPass, SnowPass, ToneMapPass, WaterPass
 from reefcli.render.scene import ReefData
+from reefcli.render.shadows import ShadowPass
 from reefcli.render.terrain import Terrain
 
 SNOW_FLAKES = 6000
@@ -62,6 +63,7 @@ class Renderer:
         self.block = FrameBlock(ctx)
         self.base_pass = BasePass(ctx, reef, geometry_cache, geometry_store)
         self.water, self.snow = WaterPass(ctx), SnowPass(ctx, snow_flakes)
+        self.shadows = ShadowPass(ctx)
         self.god_rays, self.tone_map = GodRaysPass(ctx), ToneMapPass(ctx)
         self.terrain = seabed if seabed is not None else (
             Terrain(ctx, reef.depth, reef.pixel_size) if terrain else None)
@@ -204,15 +206,14 @@ class Renderer:
         ``lod_size``: the image size the impostor level is chosen for (default the
         camera's): a frame drawn smaller while the camera moves keeps the still frame's
         impostors instead of baking new ones."""
-        look = look or Look()
-        if not expand:
-            look = replace(look, max_factor=1)
+        look = frame_look(look, expand)
         targets = self._target((camera.width, camera.height))
         plan = self.plan(camera, look, expand, base=base, tips=tips, impostors=impostors,
                          terrain=terrain, species=species, lod_size=lod_size)
         clock = FrameClock(self.ctx)
         frame = PassFrame(self.ctx, camera, t, look, targets, self.block,
                           {} if profile else None)
+        self.draw_shadows(frame)
         begin_scene(frame)
         stats = self.draw_scene(frame, plan, base)
         post_frame(frame, (self.water, self.snow, self.god_rays, self.tone_map))
@@ -239,6 +240,13 @@ class Renderer:
                          self.tips is not None and (expand if tips is None else tips),
                          use_impostors, self.terrain is not None and terrain)
 
+    def draw_shadows(self, frame: PassFrame) -> None:
+        """The sun's shadow map for ``frame`` (with its Look's shadows on), before the
+        scene target is bound (reefcli/render/shadows.py)."""
+        if frame.look.shadows:
+            with frame.timed("shadows"):
+                self.shadows.draw(self, frame.camera, frame.t, frame.look)
+
     def draw_scene(self, frame: PassFrame, plan: ScenePlan, base=None) -> dict:
         """The scene passes of ``frame`` (base meshes, tips, seabed, impostors) into its
         bound scene target, which begin_scene cleared: a tiled workspace draws several
@@ -246,6 +254,7 @@ class Renderer:
         ctx, camera, look = self.ctx, frame.camera, frame.look
         visible, fade = plan.visible, plan.fade
         drawn = np.flatnonzero(visible & (fade < 1.0) if fade is not None else visible)
+        self.shadows.use(look)
         frame.bind_frame()
         ctx.enable_only(ctx.DEPTH_TEST | ctx.CULL_FACE)
         with frame.counted("base"):
@@ -339,5 +348,17 @@ class Renderer:
             self.terrain.release()
         for targets in self._targets.values():
             targets.release(self.ctx)
-        for obj in (self.water, self.snow, self.god_rays, self.tone_map, self.block):
+        for obj in (self.water, self.snow, self.god_rays, self.tone_map, self.block,
+                    self.shadows):
             obj.release()
+
+
+def frame_look(look: Look | None, expand: bool) -> Look:
+    """The Look a frame draws with: base meshes only at factor 1 without ``expand``; no
+    shadows in a wireframe frame (lines cast none)."""
+    look = look or Look()
+    if not expand:
+        look = replace(look, max_factor=1)
+    if look.wireframe and look.shadows:
+        look = replace(look, shadows=False)
+    return look

@@ -115,13 +115,18 @@ class Look:
     # read positions (the seabed's grain, the caustics) add it, so neighbouring tiles meet
     # without a seam.
     origin: tuple[float, float] = (0.0, 0.0)
+    # The sun's shadows (reefcli/render/shadows.py): cast by the base meshes within
+    # shadow_radius_m of the point the camera looks at, into a shadow_size square map.
+    shadows: bool = True
+    shadow_radius_m: float = 20.0
+    shadow_size: int = 1024
 
     def plain(self) -> Look:
-        """Lit, no water effects: for contact sheets and pixel tests."""
+        """Lit, no water effects and no shadows: for contact sheets and pixel tests."""
         from dataclasses import replace
 
         return replace(self, fog=False, caustics=False, god_rays=False, snow=False,
-                       white_balance=0.0)
+                       white_balance=0.0, shadows=False)
 
     def white_gains(self, eye_depth: float) -> tuple[float, float, float]:
         """Per-channel gains of the partial white balance at the eye's depth."""
@@ -129,15 +134,18 @@ class Look:
         return tuple((np.exp(kd * max(eye_depth, 0.0)) ** self.white_balance).tolist())
 
 
-FRAME_BLOCK_BYTES = 64 * 2 + 16 * 2 + 16 * 6 + 16 * 6 + 16 * 2
+FRAME_BLOCK_BYTES = 64 * 2 + 16 * 2 + 16 * 6 + 16 * 6 + 64 + 16 + 16 * 2
 
 
 def frame_block(camera: Camera, time: float, look: Look) -> bytes:
     """The std140 FrameBlock of shaders/include/frame.glsl."""
     proj = camera.projection()
+    from reefcli.render.shadows import shadow_camera
+
+    sun = shadow_camera(camera, look) if look.shadows else None
     return pack_frame_block(camera.view_projection(), camera.view(), camera.position,
                             (camera.width, camera.height, proj[1, 1] * camera.height / 2.0),
-                            camera.frustum_planes(), time, look)
+                            camera.frustum_planes(), time, look, sun)
 
 
 def frame_block_matrix(view_proj: np.ndarray, time: float, look: Look,
@@ -152,7 +160,11 @@ def frame_block_matrix(view_proj: np.ndarray, time: float, look: Look,
                             eye, (size[0], size[1], m[1, 1] * size[1] / 2.0), planes, time, look)
 
 
-def pack_frame_block(view_proj, view, eye, viewport3, planes, time: float, look: Look) -> bytes:
+def pack_frame_block(view_proj, view, eye, viewport3, planes, time: float, look: Look,
+                     sun: Camera | None = None) -> bytes:
+    """``sun``: the camera the shadow map was drawn from (None: no shadows this frame)."""
+    from reefcli.render.shadows import shadow_params
+
     o = look.optics
     vec = [
         np.array([*eye, time]),
@@ -165,8 +177,11 @@ def pack_frame_block(view_proj, view, eye, viewport3, planes, time: float, look:
         np.array([*o.sun_irradiance, o.sky_share]),
         np.array([*look.origin, 0.0, 0.0]),
     ]
+    shadow = (sun.view_projection() if sun is not None else np.eye(4, dtype=np.float32))
     floats = np.concatenate([np.asarray(view_proj, np.float32).T.ravel(),
-                             np.asarray(view, np.float32).T.ravel(), *vec]).astype(np.float32)
+                             np.asarray(view, np.float32).T.ravel(), *vec,
+                             np.asarray(shadow, np.float32).T.ravel(),
+                             shadow_params(sun, look)]).astype(np.float32)
     ints = np.array([look.fog, look.caustics, look.god_rays, look.snow,
                      look.lod_colors, look.wireframe, look.max_factor, 0], dtype=np.int32)
     data = floats.tobytes() + ints.tobytes()

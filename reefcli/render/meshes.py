@@ -198,6 +198,8 @@ class SpeciesBuffers:
             content = [(self.vbo, *attrs), (inst, "4f 1f/i", "in_inst", "in_yaw"),
                        (sway, "4f/i", "in_sway")]
             ids = per_frame and program.get("in_individual", None) is not None
+            depth_only = program.get("in_tint", None) is None and program.get(
+                "in_uv", None) is None  # the shadow map's: positions alone
             if ids:  # the ID pass's programs, which read no surface attributes
                 content.append((self.frame_individual, "1f/i", "in_individual"))
             if program.get("in_tint", None) is not None:
@@ -205,7 +207,7 @@ class SpeciesBuffers:
                                 "in_tint"))
             self._vaos[key] = self.ctx.vertex_array(
                 program, content, index_buffer=self.tri_ibo if plain else self.ibo,
-                index_element_size=self.index_bytes, skip_errors=ids)
+                index_element_size=self.index_bytes, skip_errors=ids or depth_only)
         return self._vaos[key]
 
     def rows_of(self, batches: np.ndarray) -> np.ndarray:

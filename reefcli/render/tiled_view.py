@@ -111,9 +111,9 @@ class TiledView:
         """As Renderer.render, over the tiles near the camera; ``species`` is a bool per
         ``index.species``. Stats gain ``tiles``: those drawn, loaded, read from disk so far,
         and the reef's count."""
-        look = look or Look()
-        if not expand:
-            look = replace(look, max_factor=1)
+        from reefcli.render.frame import frame_look
+
+        look = frame_look(look, expand)
         targets = self._target((camera.width, camera.height))
         near = self.index.near(camera)
         drawn = []
@@ -128,10 +128,13 @@ class TiledView:
         clock = FrameClock(self.ctx)
         frame = PassFrame(self.ctx, camera, t, look, targets, self.block,
                           {} if profile else None)
+        tile_frames = [PassFrame(self.ctx, cam, t, tile_look, targets, r.block, frame.times)
+                       for _tile, r, cam, tile_look, _plan in drawn]
+        for (_tile, r, *_rest), part in zip(drawn, tile_frames, strict=True):
+            r.draw_shadows(part)  # each tile's casters, in its own frame
         begin_scene(frame)
         parts = []
-        for _tile, r, cam, tile_look, plan in drawn:
-            part = PassFrame(self.ctx, cam, t, tile_look, targets, r.block, frame.times)
+        for (_tile, r, _cam, _look, plan), part in zip(drawn, tile_frames, strict=True):
             parts.append(r.draw_scene(part, plan))
         post_frame(frame, self.posts)
         stats = merged_stats(parts)

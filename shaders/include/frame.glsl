@@ -17,6 +17,9 @@ layout(std140, binding = 0) uniform FrameBlock {
     vec4 u_sun;           // rgb: irradiance just below the surface; w: sky (ambient) share
     vec4 u_origin;        // xy: where this draw's frame lies in the reef's (a tile's corner,
                           // metres); the patterns that read positions add it. zw: unused
+    mat4 u_shadow_view_proj;  // world -> the sun's shadow map (reefcli/render/shadows.py)
+    vec4 u_shadow;        // x: 1 with shadows this frame; y: world metres per shadow texel;
+                          // z: depth at which a shadow has faded to 1/e (m); w: unused
     ivec4 u_flags;        // x fog, y caustics, z god rays, w marine snow (1 = on)
     ivec4 u_modes;        // x lod colours, y wireframe, z max tessellation factor, w: unused
 };

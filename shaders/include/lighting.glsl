@@ -1,5 +1,6 @@
 // Surface shading under water: sunlight (refracted, attenuated to the point's depth,
-// modulated by caustics) plus sky light from above, Lambert diffuse and a soft specular.
+// modulated by caustics, shadowed: shadow.glsl) plus sky light from above, Lambert diffuse
+// and a soft specular.
 // reef_shade() is the one call a material shader needs: it returns the linear radiance that
 // reaches the eye, water included, for the HDR target.
 #ifndef REEF_LIGHTING_GLSL
@@ -7,6 +8,7 @@
 #include "frame.glsl"
 #include "water.glsl"
 #include "caustics.glsl"
+#include "shadow.glsl"
 
 // Share of the downwelling light coming back up from below: the irradiance reflectance of a
 // sandy reef floor seen from just above it (sand reflects 0.3-0.5, less what the water
@@ -29,7 +31,7 @@ vec3 surface_radiance(vec3 albedo, vec3 n, vec3 p, float roughness) {
     vec3 h = normalize(l + v);
     float shininess = mix(64.0, 4.0, roughness);
     float spec = (1.0 - roughness) * 0.25 * pow(max(dot(n, h), 0.0), shininess) * ndl;
-    float sun = (1.0 - u_sun.w) * caustics(p, 0.7);
+    float sun = (1.0 - u_sun.w) * caustics(p, 0.7) * sun_visibility(p, n);
     return e / 3.14159265 * (albedo * (sun * ndl + sky) + spec * sun);
 }
 
