@@ -1,7 +1,7 @@
 """The sun's shadows (reefcli/render/shadows.py, shaders/include/shadow.glsl): beside one
-large mound on a flat bed, a point of the bed down the sun's ray from it is darker than the
-point as far from it towards the sun, only with shadows on; the shadow pass leaves no GL
-error; the switch turns it off."""
+barrel sponge on a flat bed, the bed down the sun's ray from it loses the sun's share of the
+light (as much as the fade with depth leaves), the bed towards the sun nothing; the shadow
+pass leaves no GL error."""
 
 from __future__ import annotations
 
@@ -11,17 +11,18 @@ import numpy as np
 import pytest
 
 from reefcli.render.camera import Camera
-from reefcli.render.look import Look
+from reefcli.render.look import Look, WaterOptics
 
 
 @pytest.fixture(scope="module")
 def mound(tmp_path_factory):
-    """One Porites mound of 1.2 m radius in the middle of a flat bed 4 m deep."""
+    """One barrel sponge of 0.6 m radius (a tall caster) in the middle of a flat bed 4 m
+    deep."""
     from tests.conftest import run_cli, slope_inputs
 
-    rows = ["x,y,species,radius,age", "12.0,12.0,porites_lobata,1.2,60"]
-    root = slope_inputs(tmp_path_factory.mktemp("mound"), ("porites_lobata",), rows,
-                        (4.0, 4.0))
+    rows = ["x,y,species,radius,age", "12.0,12.0,xestospongia_testudinaria,0.6,60"]
+    root = slope_inputs(tmp_path_factory.mktemp("mound"), ("xestospongia_testudinaria",),
+                        rows, (4.0, 4.0))
     run_cli("build", root / "depth.exr", "--species", root / "species", "--initial",
             root / "initial.csv", "--steps", "0", "--out", root / "reef", "--no-views",
             "--until", "bake", "--jobs", "1", "-q")
@@ -34,7 +35,7 @@ def _pixel(camera: Camera, point) -> tuple[int, int]:
     return (int((1 - ndc[1]) / 2 * camera.height), int((ndc[0] + 1) / 2 * camera.width))
 
 
-def test_a_mound_shades_the_bed_down_the_suns_ray(gl_ctx, mound):
+def test_a_colony_shades_the_bed_down_the_suns_ray(gl_ctx, mound):
     from reefcli.render.frame import Renderer
     from reefcli.render.ids import SEABED, render_ids
     from reefcli.render.scene import load_reef
@@ -42,26 +43,35 @@ def test_a_mound_shades_the_bed_down_the_suns_ray(gl_ctx, mound):
     reef = load_reef(mound)
     renderer = Renderer(gl_ctx, reef)
     g = renderer.base_pass.species[0].geom
-    top = float(g.row_hi[0, 2] - reef.z[0])  # the mound's height over its base
+    top = float(g.row_hi[0, 2] - reef.z[0])  # the sponge's height over its base
     half = float((g.row_hi[0, :2] - g.row_lo[0, :2]).max() / 2)
-    look = replace(Look().plain(), shadows=True)
+    # A low sun (20 degrees over the horizon, 45 from the vertical under water): a long
+    # shadow beside the sponge, seen from above.
+    look = replace(Look().plain(), shadows=True, optics=WaterOptics(sun_elevation_deg=20.0))
     d = np.asarray(look.optics.sun_dir)
     across = d[:2] / np.linalg.norm(d[:2])
-    reach = top * np.linalg.norm(d[:2]) / -d[2]  # the shadow's length beyond the mound
+    reach = top * np.linalg.norm(d[:2]) / -d[2]  # the shadow's length beyond the sponge
     assert reach > 0.1
     centre = np.array([12.0, 12.0])
     bed = float(reef.z[0])
-    shade = (*(centre + across * (half + 0.35 * reach)), bed)
-    lit = (*(centre - across * (half + 0.35 * reach)), bed)
+    steps = np.linspace(0.05, 1.2, 24)
+    shade = [(*(centre + across * (half + k * reach)), bed) for k in steps]
+    lit = [(*(centre - across * (half + k * reach)), bed) for k in steps]
     camera = Camera((12.0, 12.0, bed + 3.0), 0.0, -90.0, 70.0, 320, 320, far=40.0)
-    on = renderer.render(camera, 0.0, look, impostors=False).image.astype(float)
-    off = renderer.render(camera, 0.0, replace(look, shadows=False),
-                          impostors=False).image.astype(float)
+    on = renderer.render(camera, 0.0, look, impostors=False, keep_hdr=True).hdr[..., :3]
+    off = renderer.render(camera, 0.0, replace(look, shadows=False), impostors=False,
+                          keep_hdr=True).hdr[..., :3]
     ids = render_ids(renderer, camera, look)
     renderer.release()
     assert gl_ctx.error == "GL_NO_ERROR"
-    ps, pl = _pixel(camera, shade), _pixel(camera, lit)
-    assert ids.species[ps] == SEABED and ids.species[pl] == SEABED
-    assert on[ps].sum() < 0.8 * on[pl].sum()  # in the shadow
-    assert off[ps].sum() == pytest.approx(off[pl].sum(), rel=0.05)  # no shadow: alike
-    assert on[pl].sum() == pytest.approx(off[pl].sum(), rel=0.02)  # the sun side unchanged
+    ratio = {}  # shadows on / off (linear radiance) at the bed's pixels along the sun's ray
+    for side, points in (("shade", shade), ("lit", lit)):
+        px = [_pixel(camera, q) for q in points]
+        px = [q for q in px if ids.species[q] == SEABED]
+        assert len(px) >= 10, side
+        ratio[side] = np.array([on[q].sum() / off[q].sum() for q in px])
+    # In the full shadow 85 % of the sun's light (its share 65 % at cos 0.71; the shadow
+    # faded to exp(-4 / 25) at 4 m) is gone: (0.35 + 0.46 * 0.15) / (0.35 + 0.46) = 0.52 of
+    # the light stays. Towards the sun nothing changes.
+    assert ratio["shade"].min() == pytest.approx(0.52, abs=0.04), ratio["shade"]
+    assert ratio["lit"].min() > 0.98 and ratio["lit"].max() < 1.02, ratio["lit"]
