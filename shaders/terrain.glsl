@@ -129,6 +129,12 @@ in float te_level;
 #endif
 layout(location = 0) out vec4 f_color;
 
+// Contact occlusion (reefcli/render/contact.py): the share of the sky a colony's base hides
+// from the bed around it, in the reef's map frame of this draw.
+uniform sampler2D u_contact;
+uniform vec2 u_contact_size;      // the texture's extent (m)
+uniform float u_contact_strength; // 0: off
+
 const vec3 SAND = vec3(0.74, 0.67, 0.52);
 const vec3 RUBBLE = vec3(0.52, 0.48, 0.42);
 const vec3 ROCK = vec3(0.30, 0.29, 0.27);
@@ -157,6 +163,9 @@ void main() {
     vec3 rock_col = mix(TURF, ROCK, smoothstep(2.0, 15.0, depth));
     vec3 albedo = mix(mix(SAND, RUBBLE, rubble), rock_col, rock);
     albedo *= 0.85 + 0.3 * fine;
+    if (u_contact_strength > 0.0) {
+        albedo *= 1.0 - u_contact_strength * texture(u_contact, xy / u_contact_size).r;
+    }
     if (te_pos.z > 0.0) albedo = LAND;
     if (u_modes.x == 1) albedo = lod_color(log2(te_level) * 0.6);
 #ifdef WIREFRAME

@@ -23,6 +23,7 @@ from reefcli.gl.context import scratch_framebuffer
 from reefcli.gl.programs import load_program
 from reefcli.render.base_pass import PLAIN_STAGES, BasePass
 from reefcli.render.camera import Camera
+from reefcli.render.contact import ContactOcclusion
 from reefcli.render.frame_steps import (
     Frame,
     ScenePlan,
@@ -67,6 +68,7 @@ class Renderer:
         self.god_rays, self.tone_map = GodRaysPass(ctx), ToneMapPass(ctx)
         self.terrain = seabed if seabed is not None else (
             Terrain(ctx, reef.depth, reef.pixel_size) if terrain else None)
+        self.contact = ContactOcclusion(ctx, reef) if self.terrain is not None else None
         base = self.base_pass
         self.batch_species, self.species = base.batch_species, base.species
         self.bbox_min, self.bbox_max = base.bbox_min, base.bbox_max
@@ -322,7 +324,8 @@ class Renderer:
         frame.bind_frame()
         with frame.counted("terrain"):
             # The look's quality (pixels per tessellated edge) scales the seabed's too.
-            self.terrain.draw(frame.look.wireframe, frame.look.quality / Look().quality)
+            self.terrain.draw(frame.look.wireframe, frame.look.quality / Look().quality,
+                              contact=self.contact, contact_on=frame.look.contact)
         ctx.wireframe = frame.look.wireframe
 
     def gpu_bytes(self) -> dict:
@@ -346,6 +349,8 @@ class Renderer:
             self.impostors.release()
         if self.terrain is not None:
             self.terrain.release()
+        if self.contact is not None:
+            self.contact.release()
         for targets in self._targets.values():
             targets.release(self.ctx)
         for obj in (self.water, self.snow, self.god_rays, self.tone_map, self.block,

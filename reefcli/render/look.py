@@ -120,13 +120,16 @@ class Look:
     shadows: bool = True
     shadow_radius_m: float = 20.0
     shadow_size: int = 1024
+    # The dark ring where each colony meets the bed (reefcli/render/contact.py).
+    contact: bool = True
 
     def plain(self) -> Look:
-        """Lit, no water effects and no shadows: for contact sheets and pixel tests."""
+        """Lit, no water effects, no shadows or contact occlusion: for contact sheets and
+        pixel tests."""
         from dataclasses import replace
 
         return replace(self, fog=False, caustics=False, god_rays=False, snow=False,
-                       white_balance=0.0, shadows=False)
+                       white_balance=0.0, shadows=False, contact=False)
 
     def white_gains(self, eye_depth: float) -> tuple[float, float, float]:
         """Per-channel gains of the partial white balance at the eye's depth."""

@@ -87,14 +87,20 @@ class Terrain:
         return self.vbo.size + self.depth.nbytes
 
     def draw(self, wireframe: bool = False, quality_scale: float = 1.0,
-             ids: bool = False) -> None:
+             ids: bool = False, contact=None, contact_on: bool = True) -> None:
         """``quality_scale``: edges that many times longer on screen (coarser) than the
-        terrain's own quality; ``ids``: the ID pass's variant (reefcli/render/ids.py)."""
+        terrain's own quality; ``ids``: the ID pass's variant (reefcli/render/ids.py);
+        ``contact``: the colonies' contact occlusion (reefcli/render/contact.py) the bed
+        darkens by, with ``contact_on``."""
         import moderngl
 
         if not self.n_patches:
             return
         prog, vao = self._program(wireframe, ids)
+        if contact is not None:
+            contact.use(prog, contact_on)
+        else:
+            set_uniforms(prog, u_contact_strength=0.0)
         self.texture.use(1)
         set_uniforms(prog, u_depth=1, u_map_size=self.size_m, u_map_corner=self.corner_m,
                      u_texel=(1.0 / self.depth.shape[1], 1.0 / self.depth.shape[0]),
