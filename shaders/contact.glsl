@@ -1,7 +1,8 @@
 // Contact occlusion (reefcli/render/contact.py): each sessile colony splats into a map-space
-// texture the share of the sky its base hides from the bed around it, 1 at its edge falling
-// smoothly to 0 at CONTACT_REACH radii out; overlapping colonies keep the largest (MAX blend).
-// The seabed (terrain.glsl) darkens by it: the dark ring where a colony meets the sand.
+// texture the share of the sky its body hides from the bed around it: 1 under it, then as a
+// dome seen from the bed, (r / d)^2, faded out smoothly to 0 at u_reach radii; overlapping
+// colonies keep the largest (MAX blend). The seabed (terrain.glsl) darkens by it: the dark
+// ring where a colony meets the sand.
 
 #if defined(VERTEX_SHADER)
 in vec2 in_corner;   // per vertex: the unit quad, -1..1
@@ -25,7 +26,7 @@ layout(location = 0) out vec4 f_occlusion;
 
 void main() {
     float d = length(v_offset);  // radii from the centre
-    float occ = 1.0 - smoothstep(0.8, u_reach, d);
+    float occ = min(1.0, 1.0 / max(d * d, 1e-6)) * (1.0 - smoothstep(0.6 * u_reach, u_reach, d));
     f_occlusion = vec4(occ, 0.0, 0.0, 1.0);
 }
 #endif

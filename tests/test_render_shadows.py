@@ -75,3 +75,42 @@ def test_a_colony_shades_the_bed_down_the_suns_ray(gl_ctx, mound):
     # the light stays. Towards the sun nothing changes.
     assert ratio["shade"].min() == pytest.approx(0.52, abs=0.04), ratio["shade"]
     assert ratio["lit"].min() > 0.98 and ratio["lit"].max() < 1.02, ratio["lit"]
+
+
+def test_the_bed_darkens_where_a_colony_meets_it(gl_ctx, mound):
+    """Contact occlusion (reefcli/render/contact.py): the bed just beyond the sponge's
+    silhouette is darker with it than without, by the documented share; the bed far from
+    it is not; the default look has it too."""
+    from reefcli.render.contact import CONTACT_REACH, STRENGTH
+    from reefcli.render.frame import Renderer
+    from reefcli.render.ids import SEABED, render_ids
+    from reefcli.render.scene import load_reef
+
+    reef = load_reef(mound)
+    renderer = Renderer(gl_ctx, reef)
+    r = float(reef.pop.radius[0])
+    bed = float(reef.z[0])
+    camera = Camera((12.0, 12.0, bed + 3.0), 0.0, -90.0, 70.0, 320, 320, far=40.0)
+    plain = Look().plain()
+    images = {on: renderer.render(camera, 0.0, replace(plain, contact=on), impostors=False,
+                                  keep_hdr=True).hdr[..., :3] for on in (True, False)}
+    default = {on: renderer.render(camera, 0.0, replace(Look(), contact=on, snow=False),
+                                   impostors=False, keep_hdr=True).hdr[..., :3]
+               for on in (True, False)}
+    ids = render_ids(renderer, camera, plain)
+    assert renderer.contact.count == 1
+    renderer.release()
+    assert gl_ctx.error == "GL_NO_ERROR"
+    for d in (1.5, 2.0):  # radii from the sponge's centre, beyond its silhouette
+        for angle in np.linspace(0, 2 * np.pi, 8, endpoint=False):
+            q = _pixel(camera, (12.0 + d * r * np.cos(angle), 12.0 + d * r * np.sin(angle),
+                                bed))
+            if ids.species[q] != SEABED:
+                continue
+            ratio = images[True][q].sum() / images[False][q].sum()
+            fade = 1.0 - np.clip((d - 0.6 * CONTACT_REACH) / (0.4 * CONTACT_REACH), 0, 1)
+            want = 1.0 - STRENGTH * min(1.0, 1.0 / d**2) * fade ** 2 * (3 - 2 * fade)
+            assert ratio == pytest.approx(want, abs=0.05), (d, angle, ratio, want)
+            assert default[True][q].sum() < 0.95 * default[False][q].sum()
+    far = _pixel(camera, (12.0 + 2.0, 12.0 + 1.5, bed))
+    assert images[True][far].sum() == pytest.approx(images[False][far].sum(), rel=1e-3)

@@ -272,6 +272,9 @@ def render(
     shadows: Annotated[bool, typer.Option(
         "--shadows/--no-shadows", help="The sun's shadows, cast by the colonies near the "
         "camera (docs/render.md).")] = True,
+    contact: Annotated[bool, typer.Option(
+        "--contact/--no-contact", help="The dark ring where each colony meets the bed "
+        "(contact occlusion).")] = True,
     quiet: Quiet = False,
     json: Json = False,
 ) -> None:
@@ -282,7 +285,8 @@ def render(
     report = Reporter(quiet, json)
     args = render.Args(work=work, out=out, view=view, camera=camera, size=size, stats=stats,
                        ids=ids, time=time, no_expand=no_expand, wireframe=wireframe,
-                       lod_colors=lod_colors, shadows=shadows, frames=frames, fps=fps,
+                       lod_colors=lod_colors, shadows=shadows, contact=contact,
+                       frames=frames, fps=fps,
                        motion=motion_source if dynamics else None)
     report.result(render.run(args, report))
 

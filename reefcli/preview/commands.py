@@ -10,7 +10,8 @@ from reefcli.preview.keys import BINDINGS, VIEW_KEYS
 from reefcli.preview.state import DETAIL_MODES, STEP_S
 
 TOGGLES = ("hud", "help", "wireframe", "lod_colors", "base_only", "tips", "impostors",
-           "terrain", "fog", "caustics", "god_rays", "snow", "shadows", "pause", "dynamics")
+           "terrain", "fog", "caustics", "god_rays", "snow", "shadows", "contact",
+           "pause", "dynamics")
 
 
 # -- keys ----------------------------------------------------------------------------------------

@@ -21,6 +21,7 @@ BINDINGS: dict[str, tuple[str, str]] = {
     "g": ("god_rays", "water: god rays"),
     "n": ("snow", "water: marine snow"),
     "j": ("shadows", "the sun's shadows"),
+    "x": ("contact", "the dark ring where each colony meets the bed"),
     "y": ("filter_mode", "species filter: all / only one / all but one / none"),
     "left_bracket": ("filter_previous", "species filter: previous species"),
     "right_bracket": ("filter_next", "species filter: next species"),

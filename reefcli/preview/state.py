@@ -37,6 +37,7 @@ class Toggles:
     god_rays: bool = True
     snow: bool = True
     shadows: bool = True
+    contact: bool = True
     paused: bool = False
     dynamics: bool = True
 
@@ -114,7 +115,8 @@ class FrameRate:
 def look_for(toggles: Toggles, moving: bool) -> Look:
     look = Look(fog=toggles.fog, caustics=toggles.caustics, god_rays=toggles.god_rays,
                 snow=toggles.snow, lod_colors=toggles.lod_colors,
-                wireframe=toggles.wireframe, shadows=toggles.shadows)
+                wireframe=toggles.wireframe, shadows=toggles.shadows,
+                contact=toggles.contact)
     if moving:  # the moving frames leave the shadows out: the still frame has them
         look = replace(look, quality=look.quality * MOVING_QUALITY,
                        detail_pixels=max(look.detail_pixels, MOVING_DETAIL_PIXELS),

@@ -6,8 +6,9 @@ reads (shaders/contact.glsl, terrain.glsl).
     contact.use()                             # unit 9, with the seabed's uniforms
 
 Each benthic individual (the species' ``ecology.layer``; fish and urchins roam) splats a disc
-of CONTACT_REACH radii whose occlusion is 1 out to 0.8 radii and falls smoothly to 0 at the
-rim; overlapping discs keep the largest. The texture has texels of TEXEL_M (coarser on maps
+of CONTACT_REACH radii: occlusion 1 under the colony, (r / d)^2 beyond it (the share of the
+sky a dome of radius r hides, roughly, at distance d), faded to 0 at the rim; overlapping
+discs keep the largest. The texture has texels of TEXEL_M (coarser on maps
 wider than MAX_TEXELS of them); the seabed darkens its albedo by STRENGTH x occlusion.
 """
 
@@ -20,10 +21,10 @@ import numpy as np
 from reefcli.gl.programs import load_program, set_uniforms
 
 CONTACT_UNIT = 9
-CONTACT_REACH = 1.6  # radii
+CONTACT_REACH = 2.5  # radii
 TEXEL_M = 0.08
 MAX_TEXELS = 4096
-STRENGTH = 0.55
+STRENGTH = 0.6
 
 
 class ContactOcclusion:

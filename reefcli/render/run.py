@@ -35,6 +35,7 @@ class RenderArgs:
     wireframe: bool = False
     lod_colors: bool = False
     shadows: bool = True
+    contact: bool = True
     frames: int = 1  # more: a clip from --time on, ``fps`` apart (out: .gif, or numbered PNGs)
     fps: float = 12.0
     # (baked workspace, camera position, yaw in degrees) -> a reefcli.formats.motion.
@@ -155,7 +156,8 @@ def run(args: RenderArgs, report: Reporter) -> Result:
                         f"individuals are numbered tile by tile; render the ID pass of a "
                         f"tile's workspace, {args.work}/tiles/<tile>")
     reef = load_reef(args.work) if index is None else None
-    look = Look(lod_colors=args.lod_colors, wireframe=args.wireframe, shadows=args.shadows)
+    look = Look(lod_colors=args.lod_colors, wireframe=args.wireframe, shadows=args.shadows,
+                contact=args.contact)
     name, camera = resolve_camera(args, reef, width, height, visibility_m(look), index)
     load_s = time.perf_counter() - t0
     times = [args.time + k / args.fps for k in range(args.frames)]
