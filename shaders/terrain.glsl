@@ -134,6 +134,16 @@ layout(location = 0) out vec4 f_color;
 uniform sampler2D u_contact;
 uniform vec2 u_contact_size;      // the texture's extent (m)
 uniform float u_contact_strength; // 0: off
+// The bed shear stress the waves exert (Pa, environment.exr's shear_stress, on the depth
+// texture's cells) read as coarse carbonate reef sand (about 1 mm) and rubble (2-6 cm)
+// respond to it (Shields: a grain moves from theta = tau / ((rho_s - rho) g D) of about 0.05,
+// the bed is swept flat in sheet flow from about 0.8): ripples across the waves' way from
+// 0.5 Pa, flat sheet-flow sand from about 13 Pa, and from about 30 Pa, where even the gravel
+// moves, a lag of rubble.
+uniform sampler2D u_shear;
+uniform int u_has_shear;
+uniform vec2 u_wave_dir;  // unit vector the waves travel along
+const float RIPPLE_M = 0.25;  // wave-ripple spacing (orbital ripples of coarse sand)
 
 const vec3 SAND = vec3(0.74, 0.67, 0.52);
 const vec3 RUBBLE = vec3(0.52, 0.48, 0.42);
@@ -157,8 +167,19 @@ void main() {
     vec2 reef_xy = xy + u_origin.xy;  // the grain continues across tiles
     float grain = fbm(reef_xy * 0.7);
     float fine = value_noise(reef_xy * 9.0);
+    float tau = u_has_shear == 1 ? textureLod(u_shear, (xy - u_map_corner) / u_map_size, 0.0).r
+                                 : 0.0;
+    // Ripples: moving sand not yet swept flat, faded where a pixel spans half a ripple.
+    float phase = dot(reef_xy, u_wave_dir) * (6.2831853 / RIPPLE_M) + 4.0 * grain;
+    float ripples = smoothstep(0.3, 0.8, tau) * (1.0 - smoothstep(10.0, 16.0, tau))
+                    * (1.0 - smoothstep(0.25, 0.5, fwidth(phase) / 6.2831853));
+    if (ripples > 0.0) {
+        n = normalize(n + vec3(u_wave_dir * (0.35 * ripples * cos(phase)), 0.0));
+    }
     float rubble = smoothstep(0.06, 0.2, slope + 0.15 * (grain - 0.5))
                    * (0.6 + 0.4 * smoothstep(3.0, 12.0, depth));
+    // A lag of rubble where the waves carry the sand away (the reef crest, the spur tops).
+    rubble = max(rubble, smoothstep(25.0, 40.0, tau + 8.0 * (grain - 0.5)) * 0.85);
     float rock = smoothstep(0.28, 0.5, slope + 0.2 * (grain - 0.5));
     vec3 rock_col = mix(TURF, ROCK, smoothstep(2.0, 15.0, depth));
     vec3 albedo = mix(mix(SAND, RUBBLE, rubble), rock_col, rock);

@@ -54,6 +54,7 @@ class BakedWorkspace:
     instances: dict[str, np.ndarray] = field(default_factory=dict)
     carried: dict[str, Path] = field(default_factory=dict)
     population_sha256: str = ""  # the population decode read
+    shear: np.ndarray | None = None  # (rows, cols) bed shear stress (Pa), NaN dry
 
     def individuals(self, sid: str) -> np.ndarray:
         """Population indices of a species' individuals (decode's order)."""
@@ -82,13 +83,15 @@ def load_baked(work: str | Path, carry: bool = True) -> BakedWorkspace:
         if got != n:
             raise ReefError(f"{ws.path(dec['outputs']['decoded'])}: {sid} has {got} decoded "
                             f"individuals, the population {n}; re-run `reefcli decode`")
-    depth = read_environment(_listed(ws, sim["outputs"]["environment"]))["depth"]
+    env = read_environment(_listed(ws, sim["outputs"]["environment"]))
+    depth = env["depth"]
     baked = BakedWorkspace(
         ws=ws, species=[by_id[s] for s in species_ids], species_ids=species_ids, pop=pop,
         z=np.asarray(z), decoded=decoded, tip_kinds=tip_kinds,
         depth=np.asarray(depth, dtype=np.float32),
         pixel_size=float(sim["parameters"]["pixel_size_m"]),
-        population_sha256=dec["inputs"]["population"]["sha256"])
+        population_sha256=dec["inputs"]["population"]["sha256"],
+        shear=env.get("shear_stress"))
     outputs = bake.get("outputs", {})
     listed_maps = outputs.get("maps", {})
     for sid in sorted(decoded):

@@ -67,7 +67,8 @@ class Renderer:
         self.shadows = ShadowPass(ctx)
         self.god_rays, self.tone_map = GodRaysPass(ctx), ToneMapPass(ctx)
         self.terrain = seabed if seabed is not None else (
-            Terrain(ctx, reef.depth, reef.pixel_size) if terrain else None)
+            Terrain(ctx, reef.depth, reef.pixel_size, shear=reef.shear,
+                    wave_dir=reef.wave_dir) if terrain else None)
         self.contact = ContactOcclusion(ctx, reef) if self.terrain is not None else None
         base = self.base_pass
         self.batch_species, self.species = base.batch_species, base.species

@@ -50,6 +50,8 @@ class ReefData:
     source: Path | None = None
     baked: object = None  # the BakedWorkspace it was read from (the dynamics read it too)
     seed: int = 0  # the simulation's seed: each individual's colour is drawn from it
+    shear: np.ndarray | None = None  # (rows, cols) bed shear stress (Pa): the seabed's ripples
+    wave_dir: tuple[float, float] = (0.0, -1.0)  # unit vector the waves travel along (x, y)
     _tints: np.ndarray | None = field(default=None, repr=False)
 
     def tints(self) -> np.ndarray:
@@ -150,9 +152,14 @@ def load_reef(work: str | Path) -> ReefData:
     for sp in baked.species:
         looks[sp.id] = SpeciesLook(tuple(srgb_to_linear(sp.material.rgb).tolist()),
                                    sp.material.roughness, sp.name)
-    seed = (baked.ws.manifest().get("stages", {}).get("simulate") or {}).get("seed") or 0
+    sim = baked.ws.manifest().get("stages", {}).get("simulate") or {}
+    seed = sim.get("seed") or 0
+    came_from = ((sim.get("parameters") or {}).get("site") or {}).get("waves", {}).get(
+        "direction_deg", 0.0)
+    theta = np.deg2rad(float(came_from))  # waves from theta travel towards theta + 180
+    wave_dir = (float(-np.sin(theta)), float(-np.cos(theta)))
     return ReefData(decoded=baked.decoded, species=sorted(baked.decoded), pop=baked.pop,
                     species_ids=list(baked.species_ids), z=baked.z, source=baked.ws.root,
                     batches=baked.batches, depth=baked.depth, pixel_size=baked.pixel_size,
                     skins=skins, looks=looks, atlas=baked.atlas, instances=baked.instances,
-                    baked=baked, seed=int(seed))
+                    baked=baked, seed=int(seed), shear=baked.shear, wave_dir=wave_dir)

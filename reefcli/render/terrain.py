@@ -17,6 +17,7 @@ from reefcli.gl.programs import load_program, set_uniforms
 from reefcli.terrain.depth import seabed_depth
 
 PATCH_CELLS = 16  # depth-map cells along a patch side
+SHEAR_UNIT = 10
 
 
 def patch_grid(depth: np.ndarray, pixel_size: float, cells: int = PATCH_CELLS,
@@ -49,10 +50,13 @@ class Terrain:
     def __init__(self, ctx, depth: np.ndarray, pixel_size: float, quality: float = 8.0,
                  corner_cells: tuple[int, int] = (0, 0),
                  patch_rows: tuple[int, int] | None = None,
-                 patch_cols: tuple[int, int] | None = None):
+                 patch_cols: tuple[int, int] | None = None, shear: np.ndarray | None = None,
+                 wave_dir: tuple[float, float] = (0.0, -1.0)):
         """``corner_cells``: how many cells (columns, rows) of ``depth`` lie before the
         frame's origin (a tile's margin); ``patch_rows``/``patch_cols``: the first and last
-        cells of ``depth`` the patches span (default: all)."""
+        cells of ``depth`` the patches span (default: all). ``shear``: the bed shear stress
+        (Pa) on the same cells, which ripples the sand across ``wave_dir`` (the way the
+        waves travel) and leaves rubble where it is high."""
         import moderngl
 
         self.ctx = ctx
@@ -64,6 +68,14 @@ class Terrain:
         self.texture = ctx.texture((cols, rows), 1, self.depth.tobytes(), dtype="f4")
         self.texture.filter = (moderngl.LINEAR, moderngl.LINEAR)
         self.texture.repeat_x = self.texture.repeat_y = False
+        self.shear = None
+        if shear is not None and np.shape(shear) == self.depth.shape:
+            tau = np.nan_to_num(np.asarray(shear, np.float32), nan=0.0)
+            self.shear = ctx.texture((cols, rows), 1, np.ascontiguousarray(tau).tobytes(),
+                                     dtype="f4")
+            self.shear.filter = (moderngl.LINEAR, moderngl.LINEAR)
+            self.shear.repeat_x = self.shear.repeat_y = False
+        self.wave_dir = tuple(float(v) for v in wave_dir)
         grid = patch_grid(self.depth, self.pixel_size, rows=patch_rows, cols=patch_cols,
                           corner=self.corner_m)
         self.n_patches = len(grid) // 4
@@ -97,6 +109,10 @@ class Terrain:
         if not self.n_patches:
             return
         prog, vao = self._program(wireframe, ids)
+        if self.shear is not None:
+            self.shear.use(SHEAR_UNIT)
+        set_uniforms(prog, u_shear=SHEAR_UNIT, u_has_shear=int(self.shear is not None),
+                     u_wave_dir=self.wave_dir)
         if contact is not None:
             contact.use(prog, contact_on)
         else:
@@ -114,3 +130,5 @@ class Terrain:
             vao.release()
         self.vbo.release()
         self.texture.release()
+        if self.shear is not None:
+            self.shear.release()

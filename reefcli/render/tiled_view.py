@@ -70,8 +70,14 @@ class TiledView:
                             f"build` again to finish the tiled workspace")
         reef = load_reef(tile.folder)
         depth, corner, rows, cols = self.index.seabed_crop(tile)
+        shear = None
+        if reef.shear is not None:  # the tile's own cells, its edge repeated in the margin
+            (c0, r0), (h, w) = corner, depth.shape
+            s = reef.shear
+            shear = np.pad(s, ((r0, h - r0 - s.shape[0]), (c0, w - c0 - s.shape[1])), "edge")
         seabed = Terrain(self.ctx, depth, reef.pixel_size, corner_cells=corner,
-                         patch_rows=rows, patch_cols=cols)
+                         patch_rows=rows, patch_cols=cols, shear=shear,
+                         wave_dir=reef.wave_dir)
         cache = None
         if self.geometry_cache is not None:
             cache = self.geometry_cache.setdefault(tile.name, {})

@@ -1,7 +1,8 @@
-"""The sun's shadows (reefcli/render/shadows.py, shaders/include/shadow.glsl): beside one
-barrel sponge on a flat bed, the bed down the sun's ray from it loses the sun's share of the
-light (as much as the fade with depth leaves), the bed towards the sun nothing; the shadow
-pass leaves no GL error."""
+"""Light and the bed beside one barrel sponge on a flat bed: the sun's shadows
+(reefcli/render/shadows.py) take the sun's share of the light down the sun's ray and nothing
+towards the sun; the contact occlusion (reefcli/render/contact.py) darkens the bed around
+the sponge by the documented share; the bed reads the shear stress (still sand, ripples,
+rubble)."""
 
 from __future__ import annotations
 
@@ -114,3 +115,46 @@ def test_the_bed_darkens_where_a_colony_meets_it(gl_ctx, mound):
             assert default[True][q].sum() < 0.95 * default[False][q].sum()
     far = _pixel(camera, (12.0 + 2.0, 12.0 + 1.5, bed))
     assert images[True][far].sum() == pytest.approx(images[False][far].sum(), rel=1e-3)
+
+
+@pytest.mark.parametrize(("tau", "ripples", "rubble"), [(0.0, False, False), (5.0, True, False),
+                                                         (60.0, False, True)])
+def test_the_bed_reads_the_shear_stress(gl_ctx, mound, tau, ripples, rubble):
+    """The seabed under a uniform bed shear stress, seen from above away from the sponge:
+    still sand, rippled sand (bands across the waves' way), or a rubble lag (darker)."""
+    from reefcli.render.frame import Renderer
+    from reefcli.render.scene import load_reef
+
+    reef = load_reef(mound)
+    reef.shear = np.full(reef.depth.shape, tau, np.float32)
+    renderer = Renderer(gl_ctx, reef)
+    bed = float(reef.z[0])
+    camera = Camera((5.0, 18.0, bed + 1.2), 0.0, -90.0, 60.0, 200, 200, far=40.0)
+    image = renderer.render(camera, 0.0, Look().plain(), keep_hdr=True).hdr[..., :3]
+    renderer.release()
+    assert gl_ctx.error == "GL_NO_ERROR"
+    lum = image.mean(axis=2)
+    # Ripples: bands along the waves' way (reef.wave_dir) with a 0.25 m period: the mean of
+    # the brightness profile across them varies far more than along them.
+    d = np.asarray(reef.wave_dir)
+    yy, xx = np.mgrid[0:200, 0:200]
+    across = np.round((xx - 100) * d[0] - (yy - 100) * d[1]).astype(int)
+    profile = np.array([lum[across == k].mean() for k in range(-60, 61)])
+    banded = profile.std() / lum.mean()
+    assert (banded > 0.025) == ripples, banded  # still sand: 0.016, rippled: 0.039
+    if rubble:
+        assert lum.mean() < 0.85 * _still_sand_brightness(gl_ctx, mound)  # 0.78
+
+
+def _still_sand_brightness(ctx, work) -> float:
+    from reefcli.render.frame import Renderer
+    from reefcli.render.scene import load_reef
+
+    reef = load_reef(work)
+    reef.shear = np.zeros(reef.depth.shape, np.float32)
+    renderer = Renderer(ctx, reef)
+    bed = float(reef.z[0])
+    camera = Camera((5.0, 18.0, bed + 1.2), 0.0, -90.0, 60.0, 200, 200, far=40.0)
+    image = renderer.render(camera, 0.0, Look().plain(), keep_hdr=True).hdr[..., :3]
+    renderer.release()
+    return float(image.mean())
