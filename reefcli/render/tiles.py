@@ -68,8 +68,8 @@ class TileIndex:
             data = json.loads(path.read_text(encoding="utf-8"))
             entry = data["stages"]["simulate"]
             tiled = entry["tiled"]
-        except (OSError, ValueError, KeyError, TypeError):
-            return None
+        except (OSError, ValueError, KeyError, TypeError, AttributeError, RecursionError):
+            return None  # not a tiled manifest: the workspace's own reader says what it is
         try:
             px = float(entry["parameters"]["pixel_size_m"])
             rows, cols = (int(v) for v in entry["stats"]["map_shape"])
@@ -82,7 +82,7 @@ class TileIndex:
                     slice(round(y0 / px), min(round(y1 / px), rows)),
                     slice(round(x0 / px), min(round(x1 / px), cols))))
             species = [str(s) for s in entry["parameters"]["species"]]
-        except (KeyError, TypeError, ValueError) as exc:
+        except (KeyError, TypeError, ValueError, AttributeError, IndexError) as exc:
             raise ReefError(f"{path}: the tiled simulate entry is damaged ({exc}); run "
                             f"`reefcli build` again") from None
         return cls(work, tiles, px, (rows, cols), species, entry.get("build_key"))
