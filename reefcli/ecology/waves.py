@@ -7,6 +7,8 @@ Mechanics for Engineers and Scientists* (1991); Nielsen (1992) wave friction fac
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 G = 9.80665  # standard gravity, m/s^2
@@ -53,20 +55,16 @@ def shoaling_coefficient(k, depth, period: float) -> np.ndarray:
 SHOALING_TABLE = (1e-9, 60.0, 2**16)  # k0 h from, to, points (log-spaced)
 
 
+@functools.cache
 def _shoaling_table() -> tuple[np.ndarray, float, float]:
     """Ks at log-spaced k0 h, exact by the Newton solution of the dispersion relation; the
     log of the first k0 h, and points per unit of log k0 h."""
-    if not _TABLE:
-        lo, hi, n = SHOALING_TABLE
-        a, b = np.log(lo), np.log(hi)
-        k0h = np.exp(np.linspace(a, b, n))
-        kh = wavenumber(k0h * G, 2.0 * np.pi) * k0h * G  # omega = 1, h = k0h g: k h
-        ks2 = kh / (k0h * (1.0 + 2.0 * kh / np.sinh(np.minimum(2.0 * kh, 700.0))))
-        _TABLE.append((np.sqrt(ks2), float(a), (n - 1) / (b - a)))
-    return _TABLE[0]
-
-
-_TABLE: list = []
+    lo, hi, n = SHOALING_TABLE
+    a, b = np.log(lo), np.log(hi)
+    k0h = np.exp(np.linspace(a, b, n))
+    kh = wavenumber(k0h * G, 2.0 * np.pi) * k0h * G  # omega = 1, h = k0h g: k h
+    ks2 = kh / (k0h * (1.0 + 2.0 * kh / np.sinh(np.minimum(2.0 * kh, 700.0))))
+    return np.sqrt(ks2), float(a), (n - 1) / (b - a)
 
 
 def shoaling_by_depth(depth, period: float) -> np.ndarray:

@@ -34,14 +34,13 @@ from reefcli.render.frame_steps import (
 )
 from reefcli.render.look import Look
 from reefcli.render.meshes import boxes_in_frustum
-from reefcli.render.pass_frame import FrameBlock, FrameClock, FrameTargets, PassFrame
+from reefcli.render.pass_frame import FrameBlock, FrameClock, FrameTargets, PassFrame, TargetCache
 from reefcli.render.post_passes import GodRaysPass, SnowPass, ToneMapPass, WaterPass
 from reefcli.render.scene import ReefData
 from reefcli.render.shadows import ShadowPass
 from reefcli.render.terrain import Terrain
 
 SNOW_FLAKES = 6000
-TARGET_SIZES = 4  # frame sizes whose targets are kept (the preview: still and moving)
 TIP_MIN_PIXELS = 1.0
 # An impostor captures the tips of its batch at least this many texels of its supersampled
 # frames long (inf: none); shorter ones would only alias, far below a pixel on screen.
@@ -78,7 +77,7 @@ class Renderer:
         self.reach_boxes = self._impostor_boxes()
         self.capture = None
         self.impostors = self._impostor_pass() if impostors else None
-        self._targets: dict[tuple[int, int], FrameTargets] = {}
+        self.targets = TargetCache(ctx)
         self.motion = None  # reefcli/render/motion_gpu.py's MotionGpu while the reef moves
 
     def set_motion(self, frame) -> None:
@@ -210,7 +209,7 @@ class Renderer:
         camera's): a frame drawn smaller while the camera moves keeps the still frame's
         impostors instead of baking new ones."""
         look = frame_look(look, expand)
-        targets = self._target((camera.width, camera.height))
+        targets = self.targets.get((camera.width, camera.height))
         plan = self.plan(camera, look, expand, base=base, tips=tips, impostors=impostors,
                          terrain=terrain, species=species, lod_size=lod_size)
         clock = FrameClock(self.ctx)
@@ -284,7 +283,7 @@ class Renderer:
     def frame_targets(self, size: tuple[int, int]) -> FrameTargets:
         """The targets frames of this size draw into (``image``: the tone-mapped frame,
         ``depth``: the scene's depth), kept between frames."""
-        return self._target(size)
+        return self.targets.get(size)
 
     def tip_species_mask(self, species: np.ndarray) -> np.ndarray:
         """Per tip type, whether its species (the type name's "<species>:" prefix) is in
@@ -301,16 +300,6 @@ class Renderer:
         t_bake = time.perf_counter()
         self.impostors.bake(np.flatnonzero(visible & (fade > 0)))
         return fade, (time.perf_counter() - t_bake) * 1e3
-
-    def _target(self, size: tuple[int, int]) -> FrameTargets:
-        """The targets of this size, kept for the next frames; a window being resized asks
-        for many sizes, so only the last TARGET_SIZES stay."""
-        if size not in self._targets:
-            if len(self._targets) >= TARGET_SIZES:
-                oldest = next(iter(self._targets))
-                self._targets.pop(oldest).release(self.ctx)
-            self._targets[size] = FrameTargets.create(self.ctx, size)
-        return self._targets[size]
 
     def _draw_terrain(self, frame: PassFrame) -> None:
         """The seabed after the sealife on it: its pixels under them fail the early depth
@@ -352,8 +341,7 @@ class Renderer:
             self.terrain.release()
         if self.contact is not None:
             self.contact.release()
-        for targets in self._targets.values():
-            targets.release(self.ctx)
+        self.targets.release()
         for obj in (self.water, self.snow, self.god_rays, self.tone_map, self.block,
                     self.shadows):
             obj.release()

@@ -52,6 +52,27 @@ class FrameTargets:
                              self.image, self.rays_fbo, self.rays)
 
 
+class TargetCache:
+    """The FrameTargets of the last ``keep`` image sizes: a window being resized asks for
+    many sizes, and the preview draws still and moving frames at two."""
+
+    def __init__(self, ctx, keep: int = 4):
+        self.ctx, self.keep = ctx, keep
+        self._by_size: dict[tuple[int, int], FrameTargets] = {}
+
+    def get(self, size: tuple[int, int]) -> FrameTargets:
+        if size not in self._by_size:
+            if len(self._by_size) >= self.keep:
+                self._by_size.pop(next(iter(self._by_size))).release(self.ctx)
+            self._by_size[size] = FrameTargets.create(self.ctx, size)
+        return self._by_size[size]
+
+    def release(self) -> None:
+        for targets in self._by_size.values():
+            targets.release(self.ctx)
+        self._by_size.clear()
+
+
 class FrameBlock:
     """The renderer's per-frame uniform block (shaders/include/frame.glsl) at binding 0 and
     the caustics texture the lit surfaces sample with it."""

@@ -23,12 +23,11 @@ import numpy as np
 from reefcli.render.camera import Camera
 from reefcli.render.frame_steps import Frame, begin_scene, finish_frame, merged_stats, post_frame
 from reefcli.render.look import Look
-from reefcli.render.pass_frame import FrameBlock, FrameClock, FrameTargets, PassFrame
+from reefcli.render.pass_frame import FrameBlock, FrameClock, FrameTargets, PassFrame, TargetCache
 from reefcli.render.post_passes import GodRaysPass, SnowPass, ToneMapPass, WaterPass
 from reefcli.render.tiles import TileIndex, TileInfo
 
 KEEP_TILES = 9  # a camera near a tile's corner sees four; the ring around them stays loaded
-TARGET_SIZES = 4
 
 
 def tile_camera(camera: Camera, tile: TileInfo) -> Camera:
@@ -49,7 +48,7 @@ class TiledView:
         self.block = FrameBlock(ctx)
         self.posts = (WaterPass(ctx), SnowPass(ctx, renderer_options.get("snow_flakes", 6000)),
                       GodRaysPass(ctx), ToneMapPass(ctx))
-        self._targets: dict[tuple[int, int], FrameTargets] = {}
+        self.targets = TargetCache(ctx)
         self.home: str | None = None  # the tile that has the dynamics (set_motion)
 
     # -- tiles ----------------------------------------------------------------------------------
@@ -120,7 +119,7 @@ class TiledView:
         from reefcli.render.frame import frame_look
 
         look = frame_look(look, expand)
-        targets = self._target((camera.width, camera.height))
+        targets = self.targets.get((camera.width, camera.height))
         near = self.index.near(camera)
         drawn = []
         for tile in near:
@@ -156,14 +155,7 @@ class TiledView:
         return np.array([sid in shown for sid in renderer.reef.species], bool)
 
     def frame_targets(self, size: tuple[int, int]) -> FrameTargets:
-        return self._target(size)
-
-    def _target(self, size: tuple[int, int]) -> FrameTargets:
-        if size not in self._targets:
-            if len(self._targets) >= TARGET_SIZES:
-                self._targets.pop(next(iter(self._targets))).release(self.ctx)
-            self._targets[size] = FrameTargets.create(self.ctx, size)
-        return self._targets[size]
+        return self.targets.get(size)
 
     def gpu_bytes(self) -> dict:
         """The loaded tiles' GPU data, summed."""
@@ -180,7 +172,6 @@ class TiledView:
         for r in self.loaded.values():
             r.release()
         self.loaded.clear()
-        for targets in self._targets.values():
-            targets.release(self.ctx)
+        self.targets.release()
         for obj in (*self.posts, self.block):
             obj.release()

@@ -177,7 +177,16 @@ class TipPass:
         filter), one multi-draw per run of shown types."""
         if self._culled is None:
             self.cull(camera)
-        ctx, program = self.ctx, self.program
+        self.colors.bind_to_storage_buffer(6)
+        self.tints.bind_to_storage_buffer(13)
+        self._draw_streams(self.program, self._culled.vertex_arrays, camera, time, look, types)
+
+    def _draw_streams(self, program, vertex_arrays, camera, time: float, look: Look | None,
+                      types: np.ndarray | None) -> None:
+        """Pass 2's draws with ``program`` through ``vertex_arrays`` (one per LOD, on the
+        last cull's streams): the frame, the sway and the dynamics bound, then per LOD one
+        multi-draw per run of shown types."""
+        ctx = self.ctx
         self.bind_frame(camera, time, look)
         _set(program, "u_sway", self.sway)
         _set(program, "u_sway_hz", self.sway_hz)
@@ -189,12 +198,10 @@ class TipPass:
             for binding in (7, 8, 9, 10):
                 self._no_motion.bind_to_storage_buffer(binding)
         self.instance_buffer.bind_to_storage_buffer(0)
-        self.colors.bind_to_storage_buffer(6)
-        self.tints.bind_to_storage_buffer(13)
         ctx.enable(ctx.DEPTH_TEST)
         n = self.atlas.types
         runs = [(0, n)] if types is None else _runs(np.asarray(types, bool))
-        for lod, vao in enumerate(self._culled.vertex_arrays):
+        for lod, vao in enumerate(vertex_arrays):
             _set(program, "u_lod", lod)
             for first, count in runs:
                 vao.render_indirect(self.commands, ctx.TRIANGLES, count=count,
@@ -219,29 +226,14 @@ class TipPass:
         if id(culler) not in ids["vaos"]:
             streams = culler.streams if isinstance(culler.streams, list) else \
                 [culler.streams] * lods
-            made = {}
-            ids["vaos"][id(culler)] = [made.setdefault(id(s), self.draw_vertex_array(s, program))
-                                       for s in streams]
-        self.bind_frame(camera, time, look)
-        _set(program, "u_sway", self.sway)
-        _set(program, "u_sway_hz", self.sway_hz)
-        _set(program, "u_current", self.current)
-        _set(program, "u_motion", 1 if self.motion else 0)
-        if self.motion:
-            self.motion.bind()
-        else:
-            for binding in (7, 8, 9, 10):
-                self._no_motion.bind_to_storage_buffer(binding)
-        self.instance_buffer.bind_to_storage_buffer(0)
+            made: dict[int, object] = {}  # one vertex array per stream buffer
+            for s in streams:
+                if id(s) not in made:
+                    made[id(s)] = self.draw_vertex_array(s, program)
+            ids["vaos"][id(culler)] = [made[id(s)] for s in streams]
         ids["owner"].bind_to_storage_buffer(11)
         ids["species"].bind_to_storage_buffer(12)
-        ctx.enable(ctx.DEPTH_TEST)
-        n = self.atlas.types
-        runs = [(0, n)] if types is None else _runs(np.asarray(types, bool))
-        for lod, vao in enumerate(ids["vaos"][id(culler)]):
-            for first, count in runs:
-                vao.render_indirect(self.commands, ctx.TRIANGLES, count=count,
-                                    first=lod * n + first)
+        self._draw_streams(program, ids["vaos"][id(culler)], camera, time, look, types)
 
     def draw_range(self, first: int, count: int, lod: int | None = None,
                    min_scale: float = 0.0) -> int:
