@@ -17,7 +17,7 @@ from collections.abc import Callable
 Case = Callable[[bool], dict]
 CASES: dict[str, Case] = {}
 MODULES = ("cases_build", "cases_model", "cases_geometry", "cases_gpu", "cases_preview",
-           "cases_dynamics", "cases_tiled")
+           "cases_dynamics", "cases_tiled", "cases_look")
 
 
 def case(fn: Case) -> Case:

@@ -31,10 +31,10 @@ ecology:
   mortality_per_year: 0.02
   # Separate-sex colonies spawn into the current; planulae settle on hard substrate
   # (Fabricius & Alderslade 2001). Counts and distances are model calibration.
-  recruitment_rate_per_year: 1.5
+  recruitment_rate_per_year: 0.5
   maturity_years: 5.0
   dispersal_m: 30.0
-  larval_supply_per_ha_year: 4.0
+  larval_supply_per_ha_year: 1.5
   # Flexible fans neither overgrow nor sting their neighbours (estimate).
   competitive_strength: 0.8
   layer: benthic

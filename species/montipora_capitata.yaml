@@ -39,10 +39,10 @@ ecology:
   # Hermaphroditic broadcast spawner (summer spawning; Padilla-Gamino & Gates 2012), mature
   # at a few years; fragments add local recruits (Highsmith 1982). Recruit counts, dispersal
   # and larval supply are model calibration (local retention plus outside supply).
-  recruitment_rate_per_year: 4.0
+  recruitment_rate_per_year: 2.0
   maturity_years: 3.0
   dispersal_m: 40.0
-  larval_supply_per_ha_year: 20.0
+  larval_supply_per_ha_year: 6.0
   # Plates overtop and shade neighbours (Lang & Chornesky 1990).
   competitive_strength: 1.3
   layer: benthic

@@ -33,10 +33,10 @@ ecology:
   mortality_per_year: 0.015
   # Broadcast spawner with short-lived parenchymella larvae; recruitment is low and sporadic
   # (McMurray et al. 2008; McGrath et al. 2018). Counts and distances are model calibration.
-  recruitment_rate_per_year: 1.2
+  recruitment_rate_per_year: 0.4
   maturity_years: 8.0
   dispersal_m: 30.0
-  larval_supply_per_ha_year: 3.0
+  larval_supply_per_ha_year: 1.0
   # Important spatial competitor on reef slopes (McMurray et al. 2008).
   competitive_strength: 1.3
   layer: benthic

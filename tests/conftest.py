@@ -72,6 +72,31 @@ def bundled_species():
     return [s for _p, s in load_species_dir()]
 
 
+LONG_STEPS = 130  # long enough for the cover to level off (slow corals: cm per year)
+
+
+def fringing(size: int, species):
+    """(environment, site) of the fringing preset, ``size`` cells of 2 m (terrain seed 11)."""
+    from reefcli.ecology.environment import compute_environment
+    from reefcli.site import resolve_site
+    from reefcli.terrain import generate
+
+    site, _ = resolve_site("fringing")
+    return compute_environment(generate("fringing", size, 2.0, 11), 2.0, site, species), site
+
+
+@pytest.fixture(scope="session")
+def simulation(bundled_species):
+    """The fringing preset, 256 m across at 2 m pixels, after LONG_STEPS years."""
+    from reefcli.simulate.model import Simulation
+
+    env, site = fringing(128, bundled_species)
+    sim = Simulation(env, bundled_species, site, seed=5)
+    sim.seed_random(5000)
+    sim.run(LONG_STEPS)
+    return sim
+
+
 def write_depth(path: Path, depth: np.ndarray, pixel_size: float | None = 1.0,
                 channel: str = "depth") -> Path:
     attrs = {"reef:pixelSize": float(pixel_size)} if pixel_size is not None else {}

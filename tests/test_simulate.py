@@ -9,14 +9,11 @@ import numpy as np
 import pytest
 
 from reefcli.cli.app import app
-from reefcli.ecology.environment import compute_environment
 from reefcli.simulate.model import Simulation
-from reefcli.site import resolve_site
 from reefcli.terrain import generate
-from tests.conftest import REPO, write_depth
+from tests.conftest import REPO, fringing, write_depth
 
 STEPS = 40
-LONG_STEPS = 130  # long enough for the cover to level off (slow corals: cm per year)
 
 
 @pytest.fixture(scope="session")
@@ -36,22 +33,6 @@ def workspace(reef_exr, tmp_path_factory):
                                       "--out", str(out), "--plot", "--json"])
     assert result.exit_code == 0, result.output
     return out, json.loads(result.stdout)
-
-
-def fringing(size: int, species):
-    """(environment, site) of the fringing preset, ``size`` cells of 2 m (terrain seed 11)."""
-    site, _ = resolve_site("fringing")
-    return compute_environment(generate("fringing", size, 2.0, 11), 2.0, site, species), site
-
-
-@pytest.fixture(scope="session")
-def simulation(bundled_species):
-    """The fringing preset, 256 m across at 2 m pixels, after LONG_STEPS years."""
-    env, site = fringing(128, bundled_species)
-    sim = Simulation(env, bundled_species, site, seed=5)
-    sim.seed_random(5000)
-    sim.run(LONG_STEPS)
-    return sim
 
 
 def read_population(ws):

@@ -43,8 +43,10 @@ class ContactOcclusion:
     def _discs(self, reef) -> np.ndarray:
         pop = reef.pop
         layer = {sp.id: sp.ecology.layer for sp in (getattr(reef.baked, "species", None) or [])}
-        roams = np.array([layer.get(sid) == "mobile" for sid in reef.species_ids], bool)
-        keep = ~roams[pop.species] if len(roams) else np.ones(len(pop.x), bool)
+        # Colonies standing on the bed darken it; fish roam, and turf and crusts are the bed.
+        flat = np.array([layer.get(sid) in ("mobile", "substrate") for sid in reef.species_ids],
+                        bool)
+        keep = ~flat[pop.species] if len(flat) else np.ones(len(pop.x), bool)
         return np.column_stack([pop.x[keep], pop.y[keep], pop.radius[keep]]).astype(np.float32)
 
     def _splat(self, reef, size) -> int:

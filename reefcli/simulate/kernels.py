@@ -79,6 +79,21 @@ def _bucket(x, y, cell, ncx, ncy, ox, oy):
     return start, order
 
 
+# Layer codes (species_table.LAYERS). Individuals meet in competition within their layer, and
+# a benthic colony meets the substrate between colonies (turf, crustose coralline algae) once
+# it is at least as large as the patch: it overgrows it and cuts it back. A smaller colony on
+# a larger patch stands inside it (a disc cannot hold the hole it makes). Coral larvae settle
+# on substrate as on bare rock; substrate settles only where no colony stands.
+BENTHIC, MOBILE, SUBSTRATE = 0, 1, 2
+
+
+@njit(cache=True)
+def meets(larger, smaller):
+    """Whether an individual of layer ``larger`` contests the space of a no larger one of
+    layer ``smaller``."""
+    return larger == smaller or (larger == BENTHIC and smaller == SUBSTRATE)
+
+
 @njit(cache=True)
 def _compete_rows(y0, y1, x, y, r, score, layer, ids, counted, start, cell, ncx, ncy, ox, oy,
                   keep, cap, inhibited):
@@ -96,7 +111,7 @@ def _compete_rows(y0, y1, x, y, r, score, layer, ids, counted, start, cell, ncx,
                         for j in range(start[c], start[c + 1]):
                             rj = r[j]
                             if j == i or rj > ri or (rj == ri and ids[j] < ids[i]) \
-                                    or layer[j] != layer[i]:
+                                    or not meets(layer[i], layer[j]):
                                 continue
                             dx = x[j] - x[i]
                             dy = y[j] - y[i]
@@ -106,11 +121,16 @@ def _compete_rows(y0, y1, x, y, r, score, layer, ids, counted, start, cell, ncx,
                                 continue
                             if counted[i]:
                                 pairs += 1
-                            if score[j] > score[i]:
-                                loser, winner = i, j
-                            else:
+                            if layer[i] != layer[j]:
+                                # a colony overgrows the substrate: the patch loses the
+                                # ground under it (the cap), not its vigour (no inhibition)
                                 loser, winner = j, i
-                            inhibited[loser] = True
+                            else:
+                                if score[j] > score[i]:
+                                    loser, winner = i, j
+                                else:
+                                    loser, winner = j, i
+                                inhibited[loser] = True
                             limit = np.sqrt(d2) * keep - r[winner]
                             if limit < cap[loser]:
                                 cap[loser] = limit
@@ -119,7 +139,7 @@ def _compete_rows(y0, y1, x, y, r, score, layer, ids, counted, start, cell, ncx,
 
 @njit(cache=True, parallel=True)
 def compete(x, y, r, score, layer, ids, counted, start, cell, ncx, ncy, ox, oy, allowed):
-    """Resolve every overlapping same-layer pair (arrays sorted by cell).
+    """Resolve every overlapping pair of layers that meet (arrays sorted by cell).
 
     Returns, per individual, whether it lost any contest (inhibited), the largest radius it
     may keep so that no pair overlaps by more than ``allowed`` (r_i + r_j) -- the loser of a
@@ -163,7 +183,7 @@ def _covered(px, py, pr, player, x, y, r, layer, start, cell, ncx, ncy, ox, oy, 
             for gx in range(gx0, gx1 + 1):
                 c = gy * ncx + gx
                 for j in range(start[c], start[c + 1]):
-                    if layer[j] == player[k]:
+                    if layer[j] == player[k] or (player[k] == SUBSTRATE and layer[j] == BENTHIC):
                         s = keep * (r[j] + pr[k])
                         if (x[j] - px[k]) ** 2 + (y[j] - py[k]) ** 2 < s * s:
                             hit = True
@@ -201,14 +221,14 @@ def _outranked(px, py, pr, player, rank, start, cell, ncx, ncy, ox, oy, keep):
 def settle(px, py, pr, player, rank, x, y, r, layer, extent, origin, cell, allowed):
     """Which candidate recruits find free substrate.
 
-    A candidate is free when it overlaps no resident of its layer by more than the
-    competition rule allows; a free candidate settles unless a free candidate of its layer
-    with a smaller ``rank`` (its priority, drawn per larva) overlaps it so. Residents are
-    split into size classes (radius up to cell * 2^L), each bucketed on a grid of its own
-    cell size -- a hierarchical hash grid -- so a query near a 4 m Porites does not scan
-    hundreds of cells of 1 cm recruits. Both rules are local: the answer for a candidate
-    depends on what lies within a few radii of it, which is what lets a tile decide its own
-    settlers (reefcli/simulate/phases.py).
+    A candidate is free when it overlaps no resident of its layer (and a substrate candidate no
+    benthic colony) by more than the competition rule allows; a free candidate settles unless a
+    free candidate of its layer with a smaller ``rank`` (its priority, drawn per larva) overlaps
+    it so. Residents are split into size classes (radius up to cell * 2^L), each bucketed on a
+    grid of its own cell size -- a hierarchical hash grid -- so a query near a 4 m Porites does
+    not scan hundreds of cells of 1 cm recruits. Both rules are local: the answer for a
+    candidate depends on what lies within a few radii of it, which is what lets a tile decide
+    its own settlers (reefcli/simulate/phases.py).
     """
     keep = 1.0 - allowed
     m = len(px)

@@ -9,7 +9,7 @@ import numpy as np
 from reefcli.errors import ReefError
 from reefcli.species.schema import Species
 
-LAYERS = {"benthic": 0, "mobile": 1}
+LAYERS = {"benthic": 0, "mobile": 1, "substrate": 2}  # kernels.BENTHIC, MOBILE, SUBSTRATE
 
 
 @dataclass(frozen=True)

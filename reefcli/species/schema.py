@@ -78,9 +78,11 @@ class Ecology(_Strict):
     competitive_strength: float = Field(
         1.0, gt=0, le=1000, description="Multiplier of the competitive score growth x radius "
                                "(overtopping, sweeper tentacles, allelopathy).")
-    layer: Literal["benthic", "mobile"] = Field(
+    layer: Literal["benthic", "mobile", "substrate"] = Field(
         "benthic", description="Individuals compete for space only within their layer: sessile "
-                               "benthos, or mobile grazers and predators that roam over it.")
+                               "benthos, mobile grazers and predators that roam over it, or "
+                               "the substrate between colonies (turf, crustose coralline "
+                               "algae), which every benthic colony overgrows.")
     host: str | None = Field(
         None, description="Species id of the host it lives with (an anemonefish's sea "
                           "anemone): it settles only within host_distance_m of a living host "
