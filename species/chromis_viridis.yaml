@@ -19,9 +19,9 @@ ecology:
   # Shelters in the branches from surge; scarce on the wave-swept crest (Randall 2005).
   shear_tolerance_pa: 60.0
   shear_exponent: 2.0
-  # Up to ~10 cm total length (Randall 2005), reached within a year or two: radius = half
-  # the length.
-  growth_rate_m_per_year: 0.06
+  # Up to ~10 cm total length (Randall 2005), reached within a few years: radius = half the
+  # length (a step's growth must stay below the largest radius).
+  growth_rate_m_per_year: 0.035
   max_radius_m: 0.045
   recruit_radius_m: 0.006
   min_radius_m: 0.003
@@ -50,12 +50,13 @@ shape:
   depth: "= 0.42 * uniform(0.9, 1.1)"   # deep-bodied, laterally compressed damselfish
   width: "= 0.3 * uniform(0.9, 1.1)"
 skin:
-  # Read by the bake stage (docs/skin.md). girth_m as the anemonefish, scaled by size.
+  # Read by the bake stage (docs/skin.md): the anemonefish's tiling, a fish of the same
+  # build and size; cycloid scales ~1 mm.
   resolution: 256
-  tile_m: 0.015
-  girth_m: 0.055
+  tile_m: 0.017
+  girth_m: 0.068
   scales:
-    size_m: 0.001
+    size_m: 0.0012
     height_m: 0.0001
     free_edge: "-v"
   albedo:

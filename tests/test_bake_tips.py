@@ -27,7 +27,8 @@ SEED = 11
 WITH_TIPS = {
     "acropora_cervicornis": ["coral_polyp"], "annella_mollis": ["gorgonian_twig"],
     "diadema_setosum": ["urchin_spine"], "heteractis_magnifica": ["anemone_tentacle"],
-    "pocillopora_meandrina": ["coral_polyp"], "xenia_umbellata": ["xenia_polyp"],
+    "pocillopora_meandrina": ["coral_polyp"], "sarcophyton_glaucum": ["xenia_polyp"],
+    "xenia_umbellata": ["xenia_polyp"],
 }
 
 

@@ -23,6 +23,10 @@ CELL_M = 8.0  # grid over which the busiest patches are found
 SURFACE_CLEARANCE_M = 0.3  # a camera stays this far below the surface
 FLOAT_HEIGHT_M = 7.0  # the floating view's height over the bed (the paper's: above the reef)
 FLOAT_PITCH_DEG = 40.0  # and how far it looks down
+# A seabed view turns (among TURNS_DEG from the slope's contour) to the way least hidden by a
+# colony standing near the eye: a 2 m mound a metre in front of the lens would fill the frame.
+TURNS_DEG = (0.0, 180.0, 35.0, -35.0, 145.0, -145.0)
+BLOCK_M = 0.5  # radius of a colony that can fill the frame from close by
 
 
 def parse_camera(text: str) -> dict:
@@ -213,13 +217,37 @@ def _seabed_view(reef, centre, yaw_deg: float, back_m: float, height_m: float,
             "pitch": -pitch_deg, "fov": 60.0}
 
 
+def blocking(reef, centre, yaw_deg: float, back_m: float) -> float:
+    """How much of the view from ``back_m`` behind ``centre`` (against ``yaw_deg``) colonies
+    near the eye hide: the sum of r / distance over the colonies of BLOCK_M or more whose disc
+    meets the line of sight within its first 60 %, those near the eye counting most (small
+    ones are what the view is for)."""
+    yaw = math.radians(yaw_deg)
+    eye = np.array([centre[0] - back_m * math.cos(yaw), centre[1] - back_m * math.sin(yaw)])
+    way = np.array([math.cos(yaw), math.sin(yaw)])
+    pop = reef.pop
+    rel = np.column_stack([pop.x - eye[0], pop.y - eye[1]])
+    along = rel @ way
+    across = np.abs(rel @ np.array([-way[1], way[0]]))
+    hit = (along > -pop.radius) & (along < 0.6 * back_m) & (across < pop.radius) & \
+        (pop.radius >= BLOCK_M)
+    return float((pop.radius[hit] / np.maximum(np.hypot(*rel[hit].T), 0.3)).sum())
+
+
+def clear_yaw(reef, centre, yaw_deg: float, back_m: float) -> float:
+    """``yaw_deg`` turned by the first of TURNS_DEG that is least hidden (blocking)."""
+    turns = [yaw_deg + t for t in TURNS_DEG]
+    return min(turns, key=lambda y: round(blocking(reef, centre, y, back_m), 2))
+
+
 def default_views(reef) -> dict[str, dict]:
     rows, cols = reef.depth.shape
     w, h = cols * reef.pixel_size, rows * reef.pixel_size
     (c1, c2) = richest_cells(reef, 2)
-    views = {"seabed-1": _seabed_view(reef, c1, contour_yaw(reef, c1), 4.5, 1.5, 18.0),
-             "seabed-2": _seabed_view(reef, c2, contour_yaw(reef, c2, flip=True), 5.0, 1.8,
-                                      20.0)}
+    y1 = clear_yaw(reef, c1, contour_yaw(reef, c1), 4.5)
+    y2 = clear_yaw(reef, c2, contour_yaw(reef, c2, flip=True), 5.0)
+    views = {"seabed-1": _seabed_view(reef, c1, y1, 4.5, 1.5, 18.0),
+             "seabed-2": _seabed_view(reef, c2, y2, 5.0, 1.8, 20.0)}
     host = reef.clownfish_host()
     if host is not None:
         pop = reef.pop
