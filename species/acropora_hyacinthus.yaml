@@ -34,10 +34,10 @@ ecology:
   mortality_per_year: 0.06
   # Hermaphroditic broadcast spawner, mature at ~3-4 years (Wallace 1985; Baird & Marshall
   # 2002); counts and distances are model calibration.
-  recruitment_rate_per_year: 3.0
+  recruitment_rate_per_year: 5.0
   maturity_years: 4.0
   dispersal_m: 50.0
-  larval_supply_per_ha_year: 10.0
+  larval_supply_per_ha_year: 20.0
   # Tables overtop and shade the corals beneath them (Stimson 1985).
   competitive_strength: 1.6
   layer: benthic

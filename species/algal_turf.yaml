@@ -39,7 +39,7 @@ ecology:
   recruitment_rate_per_year: 3.0
   maturity_years: 1.0
   dispersal_m: 3.0
-  larval_supply_per_ha_year: 400.0
+  larval_supply_per_ha_year: 250.0
   # Within the substrate layer turf overgrows crusts where grazing is light (Steneck 1997);
   # every benthic colony overgrows it (the layer rule, docs/model.md).
   competitive_strength: 1.0

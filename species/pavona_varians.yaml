@@ -35,7 +35,7 @@ ecology:
   recruitment_rate_per_year: 3.0
   maturity_years: 4.0
   dispersal_m: 30.0
-  larval_supply_per_ha_year: 10.0
+  larval_supply_per_ha_year: 25.0
   # Weak competitor: overgrown by faster neighbours (Lang & Chornesky 1990).
   competitive_strength: 0.8
   layer: benthic

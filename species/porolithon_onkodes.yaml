@@ -12,8 +12,8 @@ ecology:
   # below ~20 m (Littler & Doty 1975; Steneck 1997; Dean et al. 2015).
   depth_min_m: 0.0
   depth_max_m: 30.0
-  depth_preferred_m: 1.0
-  depth_tolerance_m: 14.0
+  depth_preferred_m: 3.0
+  depth_tolerance_m: 25.0
   # Coralline crusts are shade-tolerant: Ik ~100-250, Ic ~5-15 umol photons m-2 s-1
   # (Littler & Doty 1975; Payri et al. 2001).
   light_saturation: 200.0
@@ -25,7 +25,7 @@ ecology:
   # Marginal extension of a few mm a month on crests (Steneck & Adey 1976; Dean et al. 2015):
   # ~2 cm a year; crusts fuse into patches a metre and more across.
   growth_rate_m_per_year: 0.03
-  max_radius_m: 0.8
+  max_radius_m: 1.0
   recruit_radius_m: 0.01
   min_radius_m: 0.005
   # Long-lived crusts that slough their surface instead of dying; lost to overgrowth and
@@ -34,7 +34,7 @@ ecology:
   mortality_per_year: 0.04
   # Spores from conceptacles settle within metres; a steady rain of spores from the reef
   # around (model calibration).
-  recruitment_rate_per_year: 2.0
+  recruitment_rate_per_year: 1.0
   maturity_years: 1.0
   dispersal_m: 5.0
   larval_supply_per_ha_year: 40.0

@@ -29,10 +29,10 @@ ecology:
   mortality_per_year: 0.05
   # Gonochoric, one brief annual spawning (Benayahu & Loya 1986); counts and distances are
   # model calibration.
-  recruitment_rate_per_year: 0.8
+  recruitment_rate_per_year: 1.5
   maturity_years: 3.0
   dispersal_m: 20.0
-  larval_supply_per_ha_year: 3.0
+  larval_supply_per_ha_year: 8.0
   # Terpenes harm neighbouring hard corals (Sammarco, Coll & La Barre 1985); a soft coral
   # still yields to the faster hard corals it meets.
   competitive_strength: 1.1

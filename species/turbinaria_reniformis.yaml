@@ -31,10 +31,10 @@ ecology:
   lifespan_years: 50.0
   mortality_per_year: 0.03
   # Gonochoric broadcast spawner (Willis 1987); counts and distances are model calibration.
-  recruitment_rate_per_year: 2.0
+  recruitment_rate_per_year: 4.0
   maturity_years: 5.0
   dispersal_m: 40.0
-  larval_supply_per_ha_year: 8.0
+  larval_supply_per_ha_year: 20.0
   # Plates shade the corals beneath (Stimson 1985, the same mechanism in table corals).
   competitive_strength: 1.2
   layer: benthic

@@ -42,25 +42,28 @@ def test_a_recruit_inside_a_larger_patch_takes_nothing_from_it():
     assert cap.tolist() == [0.01, 0.8]
 
 
-def test_substrate_patches_compete_among_themselves_and_not_with_fish():
+def test_substrate_patches_fuse_and_do_not_meet_fish():
     inhibited, cap = compete([3.0, 3.9], [0.6, 0.5], [SUBSTRATE, SUBSTRATE], score=[2.0, 1.0])
-    assert inhibited.tolist() == [False, True]
-    assert cap[1] == pytest.approx(0.9 / (1 - ALLOWED) - 0.6)
+    assert not inhibited.any() and cap.tolist() == [0.6, 0.5]
     inhibited, cap = compete([3.0, 3.2], [0.6, 0.05], [SUBSTRATE, MOBILE])
     assert not inhibited.any() and cap.tolist() == [0.6, 0.05]
+    # colonies still fight among themselves
+    inhibited, cap = compete([3.0, 3.9], [0.6, 0.5], [BENTHIC, BENTHIC], score=[2.0, 1.0])
+    assert inhibited.tolist() == [False, True]
+    assert cap[1] == pytest.approx(0.9 / (1 - ALLOWED) - 0.6)
 
 
 def test_coral_larvae_settle_on_substrate_and_substrate_not_on_corals():
     # residents: a turf patch at x = 2 and a coral at x = 6; candidates over each
     rx, ry, rr = np.array([2.0, 6.0]), np.array([5.0, 5.0]), np.array([0.5, 0.5])
     rlayer = np.array([SUBSTRATE, BENTHIC], np.int8)
-    px, py = np.array([2.0, 2.5, 6.0, 6.1]), np.array([5.0, 6.5, 5.0, 6.5])
-    player = np.array([BENTHIC, SUBSTRATE, SUBSTRATE, BENTHIC], np.int8)
-    free = kernels.settle(px, py, np.full(4, 0.01), player, np.arange(4), rx, ry, rr, rlayer,
+    px, py = np.array([2.0, 2.5, 6.0, 6.1, 2.1]), np.array([5.0, 6.5, 5.0, 6.5, 5.1])
+    player = np.array([BENTHIC, SUBSTRATE, SUBSTRATE, BENTHIC, SUBSTRATE], np.int8)
+    free = kernels.settle(px, py, np.full(5, 0.01), player, np.arange(5), rx, ry, rr, rlayer,
                           (10.0, 10.0), (0.0, 0.0), 0.04, ALLOWED)
-    # a coral larva on the turf settles, a turf spore on the coral does not; the two on free
-    # rock beside them settle
-    assert free.tolist() == [True, True, False, True]
+    # a coral larva on the turf settles; a turf spore on the coral, or on the turf, does not;
+    # the two on free rock beside them settle
+    assert free.tolist() == [True, True, False, True, False]
 
 
 def test_the_bundled_reef_has_turf_and_crusts_between_colonies(simulation, bundled_species):

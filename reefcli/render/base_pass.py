@@ -19,6 +19,7 @@ from reefcli.render.species_draw import SpeciesDraw
 BASE_STAGES = ("VERTEX_SHADER", "TESS_CONTROL_SHADER", "TESS_EVALUATION_SHADER",
                "FRAGMENT_SHADER")
 PLAIN_STAGES = ("VERTEX_SHADER", "FRAGMENT_SHADER")
+BED_UNIT = 11  # the seabed's depth texture, which the substrate's mats follow (base.glsl)
 
 
 class BasePass:
@@ -26,6 +27,7 @@ class BasePass:
                  geometry_store=None):
         self.ctx = ctx
         self.reef = reef
+        self.bed = None  # the Terrain the substrate drapes over (Renderer sets it)
         b = reef.batches
         self.batch_species = np.asarray(b["species"], np.int64)
         self.bbox_min = np.asarray(b["bbox_min"], np.float64)
@@ -93,8 +95,14 @@ class BasePass:
 
         used = self.programs(False, ids=ids, depth=depth) if ids or depth else (
             *self.programs(look.wireframe), *self.programs(look.wireframe, True))
+        bed = self.bed
+        if bed is not None:
+            bed.texture.use(BED_UNIT)
         for prog in used:
             set_uniforms(prog, u_fixed_level=0.0, u_expand=1.0 if expand else 0.0, u_cull=1)
+            if bed is not None:
+                set_uniforms(prog, u_bed=BED_UNIT, u_bed_size=bed.size_m,
+                             u_bed_corner=bed.corner_m, u_bed_step=bed.pixel_size)
         self.ctx.patch_vertices = 9
         ppm = camera.projection()[1, 1] * camera.height / 2.0
         eye = camera.position

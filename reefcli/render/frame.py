@@ -69,6 +69,7 @@ class Renderer:
             Terrain(ctx, reef.depth, reef.pixel_size, shear=reef.shear,
                     wave_dir=reef.wave_dir) if terrain else None)
         self.contact = ContactOcclusion(ctx, reef) if self.terrain is not None else None
+        self.base_pass.bed = self.terrain
         base = self.base_pass
         self.batch_species, self.species = base.batch_species, base.species
         self.bbox_min, self.bbox_max = base.bbox_min, base.bbox_max

@@ -71,6 +71,9 @@ class SpeciesDraw:
         self.param.filter = (moderngl.LINEAR, moderngl.LINEAR)
         self.roughness = look.roughness if look else 0.6
         self.swim = None  # base.glsl's u_swim while the dynamics moves this species' fish
+        # turf and crusts lie on the bed and follow its relief (base.glsl, drape)
+        layer = {s.id: s.ecology.layer for s in (getattr(reef.baked, "species", None) or [])}
+        self.drape = 1.0 if layer.get(sid) == "substrate" else 0.0
 
     @property
     def nbytes(self) -> int:
@@ -85,7 +88,7 @@ class SpeciesDraw:
                      u_height_max=self.height_max, u_color=self.color,
                      u_roughness=self.roughness,
                      u_geom_normal=0.5 if (expand and self.height_max > 0) else 0.0,
-                     u_swim=self.swim or (0.0, 0.0, 0.0, 0.0))
+                     u_swim=self.swim or (0.0, 0.0, 0.0, 0.0), u_drape=self.drape)
 
     def release(self) -> None:
         self.buffers.release()

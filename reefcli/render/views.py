@@ -129,7 +129,8 @@ def richest_cells(reef, count: int = 2, min_apart_m: float = 40.0,
                   depth_m: tuple[float, float] = (5.0, 15.0)) -> list[tuple[float, float]]:
     """Centres of the cells richest in sealife at moderate depth: the effective number of
     species (exp of the Shannon entropy, so one dominant species scores low) times log(1 +
-    individuals), among cells whose bed lies within ``depth_m``. Deep fore-reef cells, where
+    individuals) times the share of the cell their discs cover, among cells whose bed lies
+    within ``depth_m``. Deep fore-reef cells, where
     a few barrel sponges dominate and red light is gone, read as silhouettes; the paper's
     seabed views show a diverse mid-depth patch. Widens the depth band when no cell fits."""
     counts, xc, yc = _cell_counts(reef)
@@ -137,7 +138,7 @@ def richest_cells(reef, count: int = 2, min_apart_m: float = 40.0,
     share = counts / np.maximum(total, 1)[None]
     with np.errstate(divide="ignore", invalid="ignore"):
         entropy = -np.where(share > 0, share * np.log(share), 0.0).sum(axis=0)
-    score = np.exp(entropy) * np.log1p(total) * (total >= 5)
+    score = np.exp(entropy) * np.log1p(total) * (total >= 5) * _cell_cover(reef, counts.shape[1:])
     gx, gy = np.meshgrid(xc, yc, indexing="ij")
     from reefcli.terrain.depth import seabed_depth, seabed_z
 
@@ -149,6 +150,22 @@ def richest_cells(reef, count: int = 2, min_apart_m: float = 40.0,
         if (score * inside).max() > 0:
             return _top_cells(reef, score * inside, count, min_apart_m)
     return busiest_cells(reef, count, min_apart_m)
+
+
+def _cell_cover(reef, shape) -> np.ndarray:
+    """Per CELL_M cell: the share of its area the individuals' discs cover, at most 1 (a
+    patch of sealife, not a few colonies on sand), 0 within CELL_M of the map's edge, where
+    a camera would stand off the map."""
+    pop = reef.pop
+    rows, cols = reef.depth.shape
+    w, h = cols * reef.pixel_size, rows * reef.pixel_size
+    area = np.histogram2d(pop.x, pop.y, bins=shape, range=((0, w), (0, h)),
+                          weights=np.pi * np.asarray(pop.radius, np.float64) ** 2)[0]
+    cover = np.minimum(area / ((w / shape[0]) * (h / shape[1])), 1.0)
+    if min(shape) > 2:
+        cover[[0, -1], :] = 0.0
+        cover[:, [0, -1]] = 0.0
+    return cover
 
 
 def _cell_counts(reef):

@@ -79,11 +79,12 @@ def _bucket(x, y, cell, ncx, ncy, ox, oy):
     return start, order
 
 
-# Layer codes (species_table.LAYERS). Individuals meet in competition within their layer, and
-# a benthic colony meets the substrate between colonies (turf, crustose coralline algae) once
-# it is at least as large as the patch: it overgrows it and cuts it back. A smaller colony on
-# a larger patch stands inside it (a disc cannot hold the hole it makes). Coral larvae settle
-# on substrate as on bare rock; substrate settles only where no colony stands.
+# Layer codes (species_table.LAYERS). Individuals meet in competition within their layer,
+# except the substrate between colonies (turf, crustose coralline algae): its patches are
+# pieces of one living cover, which fuse where they meet. A benthic colony meets a substrate
+# patch once it is at least as large: it overgrows it and cuts it back. A smaller colony on a
+# larger patch stands inside it (a disc cannot hold the hole it makes). Coral larvae settle on
+# substrate as on bare rock; substrate settles only where no colony and no substrate stands.
 BENTHIC, MOBILE, SUBSTRATE = 0, 1, 2
 
 
@@ -91,7 +92,9 @@ BENTHIC, MOBILE, SUBSTRATE = 0, 1, 2
 def meets(larger, smaller):
     """Whether an individual of layer ``larger`` contests the space of a no larger one of
     layer ``smaller``."""
-    return larger == smaller or (larger == BENTHIC and smaller == SUBSTRATE)
+    if larger == smaller:
+        return larger != SUBSTRATE
+    return larger == BENTHIC and smaller == SUBSTRATE
 
 
 @njit(cache=True)
@@ -121,15 +124,15 @@ def _compete_rows(y0, y1, x, y, r, score, layer, ids, counted, start, cell, ncx,
                                 continue
                             if counted[i]:
                                 pairs += 1
-                            if layer[i] != layer[j]:
-                                # a colony overgrows the substrate: the patch loses the
-                                # ground under it (the cap), not its vigour (no inhibition)
+                            if layer[i] != layer[j]:  # a colony overgrows the substrate
                                 loser, winner = j, i
+                            elif score[j] > score[i]:
+                                loser, winner = i, j
                             else:
-                                if score[j] > score[i]:
-                                    loser, winner = i, j
-                                else:
-                                    loser, winner = j, i
+                                loser, winner = j, i
+                            # a patch of substrate loses the ground it is overgrown on (the
+                            # cap), not its vigour: a mat has no weapons and none are used on it
+                            if layer[i] == layer[j]:
                                 inhibited[loser] = True
                             limit = np.sqrt(d2) * keep - r[winner]
                             if limit < cap[loser]:
@@ -271,7 +274,8 @@ def _worst_rows(y0, y1, x, y, r, layer, start, cell, ncx, ncy, ox, oy):
                     for gx in range(gx0, gx1 + 1):
                         c = gy * ncx + gx
                         for j in range(start[c], start[c + 1]):
-                            if j == i or r[j] > ri or layer[j] != layer[i]:
+                            if j == i or r[j] > ri or layer[j] != layer[i] \
+                                    or layer[i] == SUBSTRATE:
                                 continue
                             s = ri + r[j]
                             d = np.sqrt((x[j] - x[i]) ** 2 + (y[j] - y[i]) ** 2)
@@ -282,8 +286,8 @@ def _worst_rows(y0, y1, x, y, r, layer, start, cell, ncx, ncy, ox, oy):
 
 @njit(cache=True, parallel=True)
 def max_overlap(x, y, r, layer, start, cell, ncx, ncy, ox=0.0, oy=0.0):
-    """Largest (r_i + r_j - d) / (r_i + r_j) over same-layer pairs (arrays sorted by cell):
-    the self-check of the competition rule."""
+    """Largest (r_i + r_j - d) / (r_i + r_j) over same-layer pairs (arrays sorted by cell;
+    substrate patches fuse, so not theirs): the self-check of the competition rule."""
     worst = np.zeros(CHUNKS)
     for k in prange(CHUNKS):
         worst[k] = _worst_rows(ncy * k // CHUNKS, ncy * (k + 1) // CHUNKS, x, y, r, layer,
