@@ -56,7 +56,7 @@ skin:
   tile_m: 0.017
   girth_m: 0.068
   scales:
-    size_m: 0.0012
+    size_m: 0.0013
     height_m: 0.0001
     free_edge: "-v"
   albedo:

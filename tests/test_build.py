@@ -215,7 +215,9 @@ def test_build_with_no_arguments_builds_the_bundled_reef(tmp_path, monkeypatch, 
     data = json.loads(run_cli("build", "--json", "-q").stdout)
     work = tmp_path / "reef"
     assert data["workspace"] == "reef" and all(s["ran"] for s in data["stages"].values())
-    assert sum(data["individuals"].values()) > 100_000  # 128,000 spread, grown 100 years
+    # 128,000 spread, grown 100 years: colonies, and the metre-wide patches of turf and crust
+    # between them (84,500 with the bundled species)
+    assert sum(data["individuals"].values()) > 75_000
     assert (work / "package" / "reef.usda").is_file()
     assert len(list((work / "thumbnails").glob("*.png"))) == 4
     manifest = json.loads((work / "manifest.json").read_text())

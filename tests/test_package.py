@@ -200,10 +200,12 @@ def test_instancers_read_back_as_the_population(packaged, reef, workspace):
         np.testing.assert_array_equal(positions, want)
         quats = inst.GetOrientationsAttr().Get()
         half = 0.5 * pop.yaw[sel].astype(np.float64)
-        # Gf.Quath(real, imaginary): the real part is cos(yaw/2), the turn is about +z
+        # Gf.Quath(real, imaginary): the real part is cos(yaw/2), the turn is about +z, each
+        # rounded once to half precision (Gf.Vec3h rounds a double through a float, which
+        # can differ from a direct rounding by one half-precision step)
         for q, h in zip(quats[:50], half[:50], strict=False):
-            expect = Gf.Quath(np.cos(h), Gf.Vec3h(0, 0, np.sin(h)))
-            assert q == expect
+            assert q.GetReal() == float(np.float16(np.cos(h)))
+            assert tuple(q.GetImaginary()) == (0.0, 0.0, float(np.float16(np.sin(h))))
         real = np.array([q.GetReal() for q in quats])
         imag = np.array([tuple(q.GetImaginary()) for q in quats])
         np.testing.assert_allclose(real, np.cos(half), atol=1e-3)

@@ -105,12 +105,16 @@ class ReefData:
 
     def clownfish_host(self) -> int | None:
         """Population index of the largest host anemone with a guest: an individual of a
-        species another species names as its ``ecology.host`` (Heteractis for Amphiprion),
-        with one of that species within its radius plus the guest's host distance. Without
+        species another species names as its ``ecology.host`` (Heteractis for Amphiprion;
+        hosts drawn by the actiniaria grammar first), with one of that species within its
+        radius plus the guest's host distance. Without
         one, the largest Heteractis or Amphiprion individual, if any."""
         best, best_r = None, -1.0
         species = getattr(self.baked, "species", None) or []
-        for guest in species:
+        grammar = {sp.id: dict(sp.shape).get("grammar") for sp in species}
+        # the anemones' guests first: a damselfish school's staghorn is no clownfish's home
+        anemones = [g for g in species if grammar.get(g.ecology.host) == "actiniaria"]
+        for guest in anemones or species:
             host = guest.ecology.host
             if host not in self.species_ids or guest.id not in self.species_ids:
                 continue
