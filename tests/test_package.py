@@ -182,7 +182,7 @@ def test_payloads_make_the_reef_open_lazily(packaged):
 
 
 def test_instancers_read_back_as_the_population(packaged, reef, workspace):
-    from pxr import Gf, UsdGeom
+    from pxr import UsdGeom
 
     stage = _open(packaged["pkg"] / "reef.usda")
     ws_stage = _open(workspace / "reef.usda")

@@ -2,7 +2,7 @@
 (reefcli/render/shadows.py) take the sun's share of the light down the sun's ray and nothing
 towards the sun; the contact occlusion (reefcli/render/contact.py) darkens the bed around
 the sponge by the documented share; the bed reads the shear stress (still sand, ripples,
-rubble)."""
+rubble); a mat of turf lies on a sloping bed (base.glsl's drape)."""
 
 from __future__ import annotations
 
@@ -158,3 +158,47 @@ def _still_sand_brightness(ctx, work) -> float:
     image = renderer.render(camera, 0.0, Look().plain(), keep_hdr=True).hdr[..., :3]
     renderer.release()
     return float(image.mean())
+
+
+@pytest.fixture(scope="module")
+def mat(tmp_path_factory):
+    """One patch of algal turf of 1.2 m radius on a bed sloping from 2 m to 8 m deep over
+    24 m along +y (a slope of 1 in 4)."""
+    from tests.conftest import run_cli, slope_inputs
+
+    rows = ["x,y,species,radius,age", "12.0,12.0,algal_turf,1.2,5"]
+    root = slope_inputs(tmp_path_factory.mktemp("mat"), ("algal_turf",), rows, (2.0, 8.0))
+    run_cli("build", root / "depth.exr", "--species", root / "species", "--initial",
+            root / "initial.csv", "--steps", "0", "--out", root / "reef", "--no-views",
+            "--until", "bake", "--jobs", "1", "-q")
+    return root / "reef"
+
+
+def test_a_mat_of_turf_lies_on_a_sloping_bed(gl_ctx, mat):
+    """Seen from straight above, the patch covers its disc on both sides of its centre: on
+    the deep side it would float over the bed and on the shallow side it would be buried,
+    were it standing level at its centre's depth."""
+    from reefcli.render.frame import Renderer
+    from reefcli.render.ids import render_ids
+    from reefcli.render.scene import load_reef
+
+    reef = load_reef(mat)
+    renderer = Renderer(gl_ctx, reef)
+    camera = Camera((12.0, 12.0, -0.5), yaw=90.0, pitch=-89.9, fov=60.0, width=240,
+                    height=240, near=0.05, far=30.0)
+    look = Look().plain()
+    ids = render_ids(renderer, camera, look)
+    assert gl_ctx.error == "GL_NO_ERROR"
+    r, z0 = 1.2, float(reef.z[0])
+    shares = []
+    for side in (-1.0, 1.0):  # the shallow (-y) and the deep (+y) half of the disc
+        pts = [(12.0 + a * r * np.cos(t), 12.0 + side * a * r * abs(np.sin(t)))
+               for a in (0.3, 0.55, 0.8) for t in np.linspace(0.3, np.pi - 0.3, 7)]
+        hits = 0
+        for x, y in pts:
+            bed = z0 - 0.25 * (y - 12.0)  # the slope: 6 m deeper over 24 m
+            row, col = _pixel(camera, (x, y, bed))
+            hits += int(ids.individual[row, col] == 0)
+        shares.append(hits / len(pts))
+    renderer.release()
+    assert shares[0] >= 0.9 and shares[1] >= 0.9, shares
