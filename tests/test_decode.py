@@ -269,3 +269,36 @@ def test_shape_section_errors(tmp_path, grammars):
 def test_grammar_files_ship_with_the_package():
     assert Path(data_dir("grammars")).name == "grammars"
     assert len(GRAMMARS) >= 9
+
+
+def test_individuals_near_a_view_get_meshes_of_their_own(simulated_reef, tmp_path):
+    """No clone within 15 m of a named view: those individuals decode from their own seed
+    (scale 1), the others share the species' variants; --unique-within 0 pools them all."""
+    from reefcli.decode.args import UNIQUE_WITHIN_M
+    from reefcli.formats import decoded as store
+    from reefcli.formats.views import write_views
+
+    ws = copy_workspace(simulated_reef, tmp_path / "reef")
+    pop = np.load(ws / "population.npz")
+    k = list(pop["species_ids"]).index("montipora_capitata")
+    mine = np.flatnonzero(pop["species"] == k)
+    eye = (float(pop["x"][mine[0]]), float(pop["y"][mine[0]]))
+    write_views(ws, None, {"mine": {"position": [*eye, -1.0], "yaw": 0.0, "pitch": -20.0,
+                                    "fov": 60.0}})
+    run_cli("decode", ws, "--variants", "4", "--species", "montipora_capitata", "--jobs", "1",
+            "-q")
+    data, _kinds = store.read(ws / "decode.npz")
+    arrays = data["montipora_capitata"]
+    near = np.hypot(pop["x"][mine] - eye[0], pop["y"][mine] - eye[1]) < UNIQUE_WITHIN_M
+    assert 2 <= near.sum() < len(mine)
+    variant = arrays["variant"]
+    assert len(np.unique(variant[near])) == near.sum()  # one mesh each
+    assert not np.isin(variant[near], variant[~near]).any()  # shared with nobody
+    np.testing.assert_allclose(arrays["scale"][near], 1.0)
+    assert len(np.unique(variant[~near])) == 4
+    np.testing.assert_array_equal(arrays["representative_id"][variant[near]],
+                                  pop["id"][mine][near])
+    run_cli("decode", ws, "--variants", "4", "--species", "montipora_capitata", "--jobs", "1",
+            "--unique-within", "0", "-q")
+    data, _kinds = store.read(ws / "decode.npz")
+    assert len(np.unique(data["montipora_capitata"]["variant"])) == 4

@@ -90,9 +90,13 @@ def terrain_key(preset: str, size: int, pixel_size: float, seed: int) -> str:
 def decode_key(ws: Workspace, species: list, grammars: Path, variants: int | None,
                unique: bool) -> str:
     """The population decode reads, every species' shape section, the grammars, the
-    settings and the seed."""
+    settings, the seed and where the named views stand (their individuals decode on their
+    own)."""
+    from reefcli.formats.views import read_views
+
     entry = ws.manifest()["stages"]["simulate"]
-    return sha256_json({
+    views = sorted(tuple(v["position"][:2]) for v in read_views(ws.root).values())
+    return sha256_json({"views": views,
         "population": _listed(ws, "simulate", "population_npz"), "seed": entry["seed"],
         "shapes": {sp.id: section_fingerprint(sp, DECODE_SECTIONS) for sp in species},
         "grammars": folder_hash(grammars, ws), "variants": variants, "unique": unique,

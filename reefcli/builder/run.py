@@ -219,8 +219,10 @@ def _grammars(args: BuildArgs) -> Path:
 def _decode(args: BuildArgs, work: Path, report) -> _Step:
     from reefcli.builder.keys import decode_key
     from reefcli.decode.args import DecodeArgs
+    from reefcli.render.views import ensure_simulated_views
 
     ws = Workspace(work)
+    ensure_simulated_views(work)  # decode gives the individuals near the views their own
     grammars = _grammars(args)
     dargs = DecodeArgs(work=work, jobs=args.jobs, grammars=grammars, reuse=not args.force)
     variants = None if dargs.unique else dargs.variants

@@ -131,6 +131,10 @@ def decode(
     = 256,
     unique: Annotated[bool, typer.Option(
         help="Give every individual its own mesh (overrides --variants).")] = False,
+    unique_within: Annotated[float, typer.Option(
+        help="Individuals within this many metres of a named view (WORK/views.json) get "
+             "meshes of their own, so no clone stands near the eye; 0: none.", min=0,
+        max=10000)] = 15.0,
     jobs: Jobs = 0,
     sheet: Annotated[bool, typer.Option(
         help="Also write a contact sheet of the species to WORK/plots/species_sheet.png.")]
@@ -143,7 +147,7 @@ def decode(
     decode = stage("decode")
     report = Reporter(quiet, json)
     args = decode.Args(work=work, species=species or None, variants=variants, unique=unique,
-                       jobs=jobs, sheet=sheet)
+                       unique_within_m=unique_within, jobs=jobs, sheet=sheet)
     report.result(decode.run(args, report))
 
 

@@ -7,6 +7,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 DEFAULT_VARIANTS = 256  # prototype variants per species (reefcli/decode/pool.py)
+UNIQUE_WITHIN_M = 15.0  # individuals this close to a named view decode from their own seed
 
 
 @dataclass
@@ -15,6 +16,9 @@ class DecodeArgs:
     species: list[str] | None = None
     variants: int | None = DEFAULT_VARIANTS
     unique: bool = False
+    # Individuals within this many metres (horizontally) of a named view of WORK/views.json
+    # get meshes of their own: no clone stands near the eye. 0: none.
+    unique_within_m: float = UNIQUE_WITHIN_M
     jobs: int = 0  # 0: one per core
     sheet: bool = False
     grammars: Path | None = None

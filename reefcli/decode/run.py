@@ -107,7 +107,9 @@ def run(args: DecodeArgs, report: Reporter) -> Result:
     if missing:
         raise ReefError(f"{species_dir}: no species file for {', '.join(missing)} (population."
                         f"npz has it); re-run `reefcli simulate`")
-    fingerprints = {sid: fingerprint(shapes[sid], pop, members[sid], variants, seed)
+    near = near_views(ws, args.unique_within_m)
+    own = {sid: near_mask(pop, members[sid], near, args.unique_within_m) for sid in species_ids}
+    fingerprints = {sid: fingerprint(shapes[sid], pop, members[sid], variants, seed, own[sid])
                     for sid in species_ids}
     old, old_kinds, keep = _previous_decode(ws, args, wanted, population, fingerprints)
 
@@ -116,7 +118,7 @@ def run(args: DecodeArgs, report: Reporter) -> Result:
         if sid not in wanted or sid in keep:
             continue
         sel = members[sid]
-        plan = pool.plan(pop.radius[sel], pop.id[sel], variants)
+        plan = pool.plan(pop.radius[sel], pop.id[sel], variants, own[sid])
         plans[sid] = (sel, plan)
         reps = [{"id": int(pop.id[sel[r]]), "radius": float(pop.radius[sel[r]]),
                  "vigor": float(pop.vigor[sel[r]]), "age": int(pop.age[sel[r]])}
@@ -200,6 +202,7 @@ def run(args: DecodeArgs, report: Reporter) -> Result:
                             "control_chains": len(arrays["chain_variant"]),
                             "tip_anchors": len(arrays["tip_scale"])}
     stats = {"meshes": total, "meshes_per_s": total / decode_s if decode_s > 0 else None,
+             "near_views": int(sum(int(m.sum()) for m in own.values())),
              "base_triangles": sum(v["base_triangles"] for v in per_species.values()),
              "jobs": jobs, "per_species": per_species}
     timings = {"decode_s": decode_s, "write_s": write_s, "total_s": time.perf_counter() - t0}
@@ -210,7 +213,9 @@ def run(args: DecodeArgs, report: Reporter) -> Result:
                                     for p in sorted(species_dir.glob("*.yaml"))},
                         "grammars": {p.stem: file_record(p) for p in grammar_files}},
              "parameters": {"species": sorted(plans), "kept": sorted(keep),
-                            "variants": variants, "unique": args.unique},
+                            "variants": variants, "unique": args.unique,
+                            "unique_within_m": args.unique_within_m,
+                            "views": [list(p) for p in near.tolist()]},
              "fingerprints": {sid: fingerprints[sid] for sid in data},
              "written": {"decoded": file_record(ws.path("decode.npz"), ws.root)["sha256"]},
              "seed": seed, "outputs": outputs, "stats": stats, "timings": timings}
@@ -223,14 +228,35 @@ def run(args: DecodeArgs, report: Reporter) -> Result:
                    "outputs": outputs, "timings": timings}, summary)
 
 
-def fingerprint(shape, pop, sel: np.ndarray, variants: int | None, seed: int) -> str:
+def near_views(ws: Workspace, within_m: float) -> np.ndarray:
+    """(V, 2) x, y of the named views in WORK/views.json (none without the file, or with
+    ``within_m`` 0)."""
+    from reefcli.formats.views import read_views
+
+    views = read_views(ws.root) if within_m > 0 else {}
+    return np.array([v["position"][:2] for v in views.values()], np.float64).reshape(-1, 2)
+
+
+def near_mask(pop, sel: np.ndarray, near: np.ndarray, within_m: float) -> np.ndarray:
+    """Per individual of ``sel``: whether it stands within ``within_m`` of a view."""
+    if not len(near) or not len(sel):
+        return np.zeros(len(sel), bool)
+    d2 = (pop.x[sel, None] - near[None, :, 0]) ** 2 + (pop.y[sel, None] - near[None, :, 1]) ** 2
+    return (d2 < within_m * within_m).any(axis=1)
+
+
+def fingerprint(shape, pop, sel: np.ndarray, variants: int | None, seed: int,
+                own: np.ndarray | None = None) -> str:
     """Everything a species' prototypes depend on: its individuals (ids, radii, vigor, age),
-    its shape section, the text of its grammar, the variant count and the seed."""
+    its shape section, the text of its grammar, the variant count, the seed and which
+    individuals decode on their own (near a view)."""
     import hashlib
 
     digest = hashlib.sha256()
     for name in ("id", "radius", "vigor", "age"):
         digest.update(np.ascontiguousarray(getattr(pop, name)[sel]).tobytes())
+    if own is not None and own.any():
+        digest.update(np.ascontiguousarray(pop.id[sel][own]).tobytes())
     return sha256_json({"members": digest.hexdigest(),
                         "shape": section_fingerprint(shape.species, DECODE_SECTIONS),
                         "grammar": sha256_bytes(shape.grammar.program.source.encode()),
