@@ -23,15 +23,12 @@ def colour_spread(image: np.ndarray, ids) -> dict[str, float]:
     """Per species seen: the standard deviation (0-255, over R, G, B averaged) of the mean
     colour of its individuals' pixels, over individuals of MIN_PIXELS pixels or more."""
     ind = ids.individual.ravel()
-    sp = ids.species.ravel()
-    rgb = image.reshape(-1, image.shape[-1])[:, :3].astype(np.float64)
     keep = ind >= 0
-    rows, first = np.unique(ind[keep], return_index=True)
-    count = np.bincount(np.searchsorted(rows, ind[keep]), minlength=len(rows))
-    sums = np.stack([np.bincount(np.searchsorted(rows, ind[keep]), rgb[keep, c],
-                                 minlength=len(rows)) for c in range(3)], 1)
-    mean = sums / np.maximum(count, 1)[:, None]
-    species = sp[keep][first]
+    rgb = image.reshape(-1, image.shape[-1])[keep, :3].astype(np.float64)
+    _rows, first, which = np.unique(ind[keep], return_index=True, return_inverse=True)
+    count = np.bincount(which)
+    mean = np.stack([np.bincount(which, rgb[:, c]) for c in range(3)], 1) / count[:, None]
+    species = ids.species.ravel()[keep][first]
     out = {}
     for k in np.unique(species).tolist():
         sel = (species == k) & (count >= MIN_PIXELS)
@@ -52,8 +49,7 @@ def shared_meshes(reef, eye, near_m: float = NEAR_M) -> dict:
             continue
         variant, _ = reef.variant_and_scale(sid)
         keys.extend((k, int(v)) for v in variant[sel].tolist())
-    _, counts = np.unique(np.array(keys).reshape(-1, 2), axis=0, return_counts=True) \
-        if keys else (None, np.zeros(0, np.int64))
+    counts = np.unique(np.array(keys).reshape(-1, 2), axis=0, return_counts=True)[1]
     return {"near": len(near), "sharing_pairs": int((counts * (counts - 1) // 2).sum()),
             "distinct_meshes": len(counts)}
 

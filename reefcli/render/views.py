@@ -66,29 +66,35 @@ def ensure_views(work: Path, reef, require: str | None = None) -> dict[str, dict
 def ensure_simulated_views(work: Path) -> dict[str, dict]:
     """ensure_views before decode, on the simulated population (the file decode will read,
     by its hash): a build chooses the views first, so that decode can give the individuals
-    near them meshes of their own."""
+    near them meshes of their own. The population and the map are read only when a view is
+    to be chosen."""
+    from reefcli.formats.manifest import Workspace, file_record
+
+    ws = Workspace(work)
+    path = ws.path(ws.require("simulate")["outputs"]["population_npz"])
+    return _ensure(work, file_record(path, ws.root)["sha256"],
+                   lambda: default_views(_simulated_reef(ws)), None)
+
+
+def _simulated_reef(ws) -> object:
+    """What default_views reads of a reef, from a simulated workspace alone."""
     from types import SimpleNamespace
 
     from reefcli.formats.environment import read_environment
-    from reefcli.formats.manifest import Workspace, file_record
     from reefcli.formats.population import read_population
     from reefcli.render.scene import ReefData
     from reefcli.species.load import load_species_dir
 
-    ws = Workspace(work)
     sim = ws.require("simulate")
-    path = ws.path(sim["outputs"]["population_npz"])
-    pop, species_ids, z = read_population(path)
+    pop, species_ids, z = read_population(ws.path(sim["outputs"]["population_npz"]))
     env = read_environment(ws.path(sim["outputs"]["environment"]))
     by_id = {sp.id: sp for _p, sp in load_species_dir(ws.path("inputs", "species"))}
-    reef = ReefData(decoded={}, species=[], pop=pop, species_ids=list(species_ids),
+    return ReefData(decoded={}, species=[], pop=pop, species_ids=list(species_ids),
                     z=np.asarray(z), batches={},
                     depth=np.asarray(env["depth"], dtype=np.float32),
                     pixel_size=float(sim["parameters"]["pixel_size_m"]),
                     baked=SimpleNamespace(species=[by_id[s] for s in species_ids
                                                    if s in by_id]))
-    return _ensure(work, file_record(path, ws.root)["sha256"], lambda: default_views(reef),
-                   None)
 
 
 def ensure_tiled_views(work: Path, index, require: str | None = None) -> dict[str, dict]:

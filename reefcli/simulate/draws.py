@@ -11,25 +11,14 @@ functions run in compiled scalar loops, so a value never depends on its place in
 
 from __future__ import annotations
 
-import zlib
-
 import numpy as np
 from numba import njit
 
-_GOLDEN = np.uint64(0x9E3779B97F4A7C15)
+from reefcli.rng import GOLDEN as _GOLDEN
+from reefcli.rng import splitmix64, tag
+
 POISSON_INVERSION_MAX = 30.0  # larger means: the normal approximation, rounded
-
-
-def tag(purpose: str) -> int:
-    """A stable 32-bit integer per purpose name (Python's hash() is salted per process)."""
-    return zlib.crc32(purpose.encode("utf-8"))
-
-
-@njit(cache=True)
-def _mix(z):
-    z = (z ^ (z >> np.uint64(30))) * np.uint64(0xBF58476D1CE4E5B9)
-    z = (z ^ (z >> np.uint64(27))) * np.uint64(0x94D049BB133111EB)
-    return z ^ (z >> np.uint64(31))
+_mix = njit(cache=True)(splitmix64)
 
 
 @njit(cache=True)

@@ -82,7 +82,8 @@ class Ecology(_Strict):
         "benthic", description="Individuals compete for space only within their layer: sessile "
                                "benthos, mobile grazers and predators that roam over it, or "
                                "the substrate between colonies (turf, crustose coralline "
-                               "algae), which every benthic colony overgrows.")
+                               "algae), whose patches fuse and which a benthic colony at "
+                               "least as large overgrows.")
     host: str | None = Field(
         None, description="Species id of the host it lives with (an anemonefish's sea "
                           "anemone): it settles only within host_distance_m of a living host "
