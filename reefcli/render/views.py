@@ -23,10 +23,15 @@ CELL_M = 8.0  # grid over which the busiest patches are found
 SURFACE_CLEARANCE_M = 0.3  # a camera stays this far below the surface
 FLOAT_HEIGHT_M = 7.0  # the floating view's height over the bed (the paper's: above the reef)
 FLOAT_PITCH_DEG = 40.0  # and how far it looks down
-# A seabed view turns (among TURNS_DEG from the slope's contour) to the way least hidden by a
-# colony standing near the eye: a 2 m mound a metre in front of the lens would fill the frame.
+FLOAT_TURNS_DEG = (0.0, 35.0, -35.0, 180.0)  # from looking towards the middle of the map
+# The seabed views are chosen among the CANDIDATE_CELLS richest cells, each looked at along
+# the slope's contour turned by TURNS_DEG (a 2 m mound a metre in front of the lens would
+# fill the frame one way and not another), by what the view would show.
+CANDIDATE_CELLS = 12
 TURNS_DEG = (0.0, 180.0, 35.0, -35.0, 145.0, -145.0)
-BLOCK_M = 0.5  # radius of a colony that can fill the frame from close by
+MAX_SHARE = 0.45  # a view where one species would take more of the covered pixels scores half
+# (back from the cell's centre, height over the bed, degrees down, the contour's other way)
+SEABED_FRAMING = ((4.5, 1.5, 18.0, False), (5.0, 1.8, 20.0, True))
 
 
 def parse_camera(text: str) -> dict:
@@ -268,37 +273,68 @@ def _seabed_view(reef, centre, yaw_deg: float, back_m: float, height_m: float,
             "pitch": -pitch_deg, "fov": 60.0}
 
 
-def blocking(reef, centre, yaw_deg: float, back_m: float) -> float:
-    """How much of the view from ``back_m`` behind ``centre`` (against ``yaw_deg``) colonies
-    near the eye hide: the sum of r / distance over the colonies of BLOCK_M or more whose disc
-    meets the line of sight within its first 60 %, those near the eye counting most (small
-    ones are what the view is for)."""
-    yaw = math.radians(yaw_deg)
-    eye = np.array([centre[0] - back_m * math.cos(yaw), centre[1] - back_m * math.sin(yaw)])
-    way = np.array([math.cos(yaw), math.sin(yaw)])
-    pop = reef.pop
-    rel = np.column_stack([pop.x - eye[0], pop.y - eye[1]])
-    along = rel @ way
-    across = np.abs(rel @ np.array([-way[1], way[0]]))
-    hit = (along > -pop.radius) & (along < 0.6 * back_m) & (across < pop.radius) & \
-        (pop.radius >= BLOCK_M)
-    return float((pop.radius[hit] / np.maximum(np.hypot(*rel[hit].T), 0.3)).sum())
+class _Chooser:
+    """Candidate views scored by the reef's estimate (reefcli/render/view_estimate.py): the
+    effective number of species of its covered pixels times its cover, halved when one
+    species would take more than MAX_SHARE of them."""
+
+    def __init__(self, reef, candidates: int):
+        from reefcli.render.view_estimate import ViewEstimate
+
+        self.est = ViewEstimate.of_reef(reef)
+        self.cells = richest_cells(reef, candidates, min_apart_m=CELL_M)
+
+    def score(self, view: dict) -> float:
+        f = self.est.figures(view)
+        return f["score"] * (0.5 if f["largest_share"] > MAX_SHARE else 1.0)
+
+    def best(self, views) -> tuple | None:
+        """The best of ``views`` ((cell, view) pairs), or None for none."""
+        scored = [(self.score(v), k, c, v) for k, (c, v) in enumerate(views)]
+        return max(scored)[2:] if scored else None
 
 
-def clear_yaw(reef, centre, yaw_deg: float, back_m: float) -> float:
-    """``yaw_deg`` turned by the first of TURNS_DEG that is least hidden (blocking)."""
-    turns = [yaw_deg + t for t in TURNS_DEG]
-    return min(turns, key=lambda y: round(blocking(reef, centre, y, back_m), 2))
+def seabed_pair(reef, candidates: int = CANDIDATE_CELLS, chooser=None) -> list[tuple]:
+    """The two seabed views, (cell, view) each: the best by _Chooser among the
+    ``candidates`` richest cells (richest_cells), each seen along its contour turned by
+    TURNS_DEG. The second stands at least 40 m from the first."""
+    chooser = chooser or _Chooser(reef, candidates)
+    rows, cols = reef.depth.shape
+    apart = min(40.0, 0.25 * max(rows, cols) * reef.pixel_size)
+    out: list[tuple] = []
+    for back, height, pitch, flip in SEABED_FRAMING:
+        far = [c for c in chooser.cells if all(math.dist(c, o[0]) >= apart for o in out)]
+        best = chooser.best(
+            (c, _seabed_view(reef, c, contour_yaw(reef, c, flip=flip) + turn, back, height,
+                             pitch)) for c in far for turn in TURNS_DEG)
+        if best is None:  # a reef too small for two cells apart: the first cell again
+            c = chooser.cells[0]
+            best = (c, _seabed_view(reef, c, contour_yaw(reef, c, flip=flip) + 180.0, back,
+                                    height, pitch))
+        out.append(best)
+    return out
+
+
+def floating_view(reef, centre, yaw_deg: float) -> dict:
+    """FLOAT_HEIGHT_M over the bed (less in shallow water), FLOAT_PITCH_DEG down, placed so
+    the view's centre falls on ``centre`` with the reef beyond it filling the top of the
+    frame."""
+    bed = _seabed(reef, *centre)
+    height = min(FLOAT_HEIGHT_M, max(1.0, -bed - SURFACE_CLEARANCE_M))
+    back = height / math.tan(math.radians(FLOAT_PITCH_DEG))
+    ex = centre[0] - back * math.cos(math.radians(yaw_deg))
+    ey = centre[1] - back * math.sin(math.radians(yaw_deg))
+    ez = _below_surface(max(bed, _seabed(reef, ex, ey)) + height)
+    return {"position": [round(ex, 3), round(ey, 3), round(ez, 3)],
+            "yaw": round(yaw_deg, 2), "pitch": -FLOAT_PITCH_DEG, "fov": 65.0}
 
 
 def default_views(reef) -> dict[str, dict]:
     rows, cols = reef.depth.shape
     w, h = cols * reef.pixel_size, rows * reef.pixel_size
-    (c1, c2) = richest_cells(reef, 2)
-    y1 = clear_yaw(reef, c1, contour_yaw(reef, c1), 4.5)
-    y2 = clear_yaw(reef, c2, contour_yaw(reef, c2, flip=True), 5.0)
-    views = {"seabed-1": _seabed_view(reef, c1, y1, 4.5, 1.5, 18.0),
-             "seabed-2": _seabed_view(reef, c2, y2, 5.0, 1.8, 20.0)}
+    chooser = _Chooser(reef, CANDIDATE_CELLS)
+    (c1, v1), (_c2, v2) = seabed_pair(reef, chooser=chooser)
+    views = {"seabed-1": v1, "seabed-2": v2}
     host = reef.clownfish_host()
     if host is not None:
         pop = reef.pop
@@ -315,17 +351,13 @@ def default_views(reef) -> dict[str, dict]:
     else:  # no host anemone: close over the busiest patch instead
         views["clownfish"] = _seabed_view(reef, c1, contour_yaw(reef, c1) + 90.0, 2.5, 1.2,
                                           25.0)
-    # Floating: FLOAT_HEIGHT_M over the bed, FLOAT_PITCH_DEG down, placed so the view's
-    # centre falls on the rich patch (c1) and the reef beyond it fills the top of the frame.
-    mid = (w / 2, h / 2)
-    away = np.subtract(mid, c1)
-    yaw = math.degrees(math.atan2(away[1], away[0])) if np.hypot(*away) > 1.0 else 45.0
-    bed = _seabed(reef, *c1)
-    height = min(FLOAT_HEIGHT_M, max(1.0, -bed - SURFACE_CLEARANCE_M))
-    back = height / math.tan(math.radians(FLOAT_PITCH_DEG))
-    ex = c1[0] - back * math.cos(math.radians(yaw))
-    ey = c1[1] - back * math.sin(math.radians(yaw))
-    ez = _below_surface(max(bed, _seabed(reef, ex, ey)) + height)
-    views["floating"] = {"position": [round(ex, 3), round(ey, 3), round(ez, 3)],
-                         "yaw": round(yaw, 2), "pitch": -FLOAT_PITCH_DEG, "fov": 65.0}
+    # Floating: over the candidate cell, looking towards the middle of the map (across the
+    # reef) or turned from it, that the estimate says shows the most.
+    def towards_middle(c) -> float:
+        away = np.subtract((w / 2, h / 2), c)
+        return math.degrees(math.atan2(away[1], away[0])) if np.hypot(*away) > 1.0 else 45.0
+
+    views["floating"] = chooser.best(
+        (c, floating_view(reef, c, towards_middle(c) + turn))
+        for c in chooser.cells for turn in FLOAT_TURNS_DEG)[1]
     return views
