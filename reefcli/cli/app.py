@@ -319,6 +319,10 @@ def preview(
     script: Annotated[Path | None, typer.Option(
         help="Drive the window from a file of timed actions (docs/preview.md).",
         dir_okay=False)] = None,
+    unique_within: Annotated[float | None, typer.Option(
+        help="Where the camera comes to rest, individuals within this many metres that "
+             "share a mesh get their own, decoded in the background; 0: off [default: "
+             "the workspace's decode --unique-within].", min=0.0, max=200.0)] = None,
     quiet: Quiet = False,
     json: Json = False,
 ) -> None:
@@ -328,7 +332,8 @@ def preview(
     preview = stage("preview")
     report = Reporter(quiet, json)
     args = preview.Args(work=work, view=view, size=size, fullscreen=fullscreen, watch=watch,
-                        species=species, grammars=grammars, shaders=shaders, script=script)
+                        species=species, grammars=grammars, shaders=shaders, script=script,
+                        unique_within_m=unique_within)
     report.result(preview.run(args, report))
 
 

@@ -36,8 +36,18 @@ def hud_numbers(session) -> dict:
         "note": session.note,
         "rebuilding": session.rebuild.what if session.rebuild is not None else None,
         "rebuilds": session.rebuilds,
+        "own_meshes": _own_meshes(session.near),
         "frame": s,
     }
+
+
+def _own_meshes(near) -> dict | None:
+    """The near-eye decode (reefcli/preview/near.py): how far it reaches, the meshes it
+    made, whether one is under way, its last error."""
+    if near is None:
+        return None
+    return {"within_m": near.within_m, "decoded": near.decoded, "decoding": near.busy,
+            "error": near.error}
 
 
 def hud_lines(numbers: dict) -> list[tuple[str, str]]:
@@ -57,6 +67,12 @@ def hud_lines(numbers: dict) -> list[tuple[str, str]]:
          + ("  (paused)" if n["paused"] else ""), "text"),
     ]
     lines.append(_dynamics_line(n.get("dynamics")))
+    own = n.get("own_meshes")
+    if own and own["within_m"] > 0:
+        lines.append((f"own meshes within {own['within_m']:.0f} m: {own['decoded']:,}"
+                      + ("  (decoding)" if own["decoding"] else ""), "text"))
+        if own["error"]:
+            lines.append((own["error"], "error"))
     pick = n["pick"]
     if pick:
         lines += pick_lines(pick)

@@ -28,6 +28,7 @@ class PreviewArgs:
     grammars: Path | None = None
     shaders: Path | None = None  # programs read from here [default: the bundled shaders]
     script: Path | None = None
+    unique_within_m: float | None = None  # own meshes near the camera (None: the decode's)
 
 
 def check(args: PreviewArgs) -> tuple[tuple[int, int], list]:

@@ -38,6 +38,7 @@ class Session:
         self.errors: dict[str, str] = {}
         self.note: str | None = None
         self.rebuild = None
+        self.own_meshes = False  # whether the reef has meshes decoded near the camera
         self.rebuilds: list[dict] = []
         self.pending_simulation = False
         self.queued: list[str] | None = None  # species edited while a rebuild ran
@@ -62,6 +63,12 @@ class Session:
                             f"{self.work / 'views.json'} (it has {', '.join(self.views)})")
         self.rig = SwimRig.from_view(self.views[self.view_name], self.bed, self.extent)
         self.overlay = Overlay(self.ctx)
+        self.near = None  # own meshes near the camera (reefcli/preview/near.py)
+        if self.tiles is None:
+            from reefcli.preview.near import NearEye
+
+            self.near = NearEye(self.work, *commands.input_folders(self),
+                                getattr(args, "unique_within_m", None))
         self.watcher = None
         if args.watch:
             from reefcli.preview.live import Watcher
@@ -88,6 +95,7 @@ class Session:
             species = list(self.tiles.species)
         else:
             self.reef = reef = load_reef(self.work)
+            self.own_meshes = False  # the workspace's reef, as decode left it
             self.upload()
             self.views = ensure_views(self.work, reef)
             bed = seabed_depth(reef.depth)
@@ -112,8 +120,11 @@ class Session:
 
             renderer = TiledView(self.ctx, self.tiles, geometry_cache=self.geometry_cache)
         else:
+            # A reef with meshes decoded near the camera is not the workspace's: its
+            # geometry stays in memory, out of the workspace's cache.
+            store = None if self.own_meshes else GeometryStore.of_workspace(self.work)
             renderer = Renderer(self.ctx, self.reef, geometry_cache=self.geometry_cache,
-                                geometry_store=GeometryStore.of_workspace(self.work))
+                                geometry_store=store)
         if self.renderer is not None:
             self.renderer.release()
         self.renderer = renderer
@@ -160,6 +171,7 @@ class Session:
                     commands.press(self, name)
                 commands.live(self)
                 self.rig.update(dt, self.window.input.held, look, scroll)
+                self.own_meshes_near(self.rig.moved)
                 if not self.toggles.paused:
                     self.clock += dt
                 self.draw_frame(clicks, after)
@@ -264,7 +276,20 @@ class Session:
 
         write_text(path, json.dumps(hud_numbers(self), indent=2, default=_plain) + "\n")
 
+    def own_meshes_near(self, moving: bool) -> None:
+        """Start a decode of the meshes near the camera when it rests (reefcli/preview/
+        near.py), and swap the reef for the one with them once it is ready."""
+        if self.near is None:
+            return
+        patched = self.near.take(self.reef, self.geometry_cache)
+        if patched is not None:
+            self.reef, self.own_meshes = patched, True
+            self.upload()
+        self.near.update(self.reef, self.rig.position, moving)
+
     def close(self) -> None:
+        if self.near is not None:
+            self.near.close()
         self.motion.close()
         if self.watcher is not None:
             self.watcher.close()
