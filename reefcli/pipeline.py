@@ -18,6 +18,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from reefcli.decode.args import DEFAULT_VARIANTS, UNIQUE_WITHIN_M
 from reefcli.report import Reporter, Result
 
 # name -> (module, Args class): the registry of stages, in the order data flows.
@@ -90,8 +91,13 @@ class Reef:
     initial: Path | None = None
     channel: str | None = None
     seed: int = 0
-    variants: int = 256  # decode
+    variants: int = DEFAULT_VARIANTS  # decode
     unique: bool = False
+    unique_within_m: float = UNIQUE_WITHIN_M  # decode: own meshes near the named views
+    # Choose the paper's views on the simulated reef before decode, as `reefcli build` does,
+    # so that the individuals near them decode from their own seed. Off, decode reads the
+    # views already in WORK/views.json, as the `reefcli decode` command does.
+    views: bool = False
     jobs: int = 0  # decode, bake: worker processes (0: one per core)
     plot: bool = False  # simulate, bake: PNG plots; decode: the species sheet
     package: Path | None = None  # package: the folder to write (None: no package)
@@ -120,7 +126,7 @@ def stage_args(reef: Reef, name: str):
                     plot=reef.plot)
     if name == "decode":
         return args(work=work, variants=reef.variants, unique=reef.unique, jobs=reef.jobs,
-                    sheet=reef.plot)
+                    sheet=reef.plot, unique_within_m=reef.unique_within_m)
     if name == "bake":
         return args(work=work, jobs=reef.jobs, plot=reef.plot)
     if name == "package":
@@ -139,9 +145,16 @@ def planned(reef: Reef, last: str, first: str | None = None) -> list[str]:
 
 def run_until(reef: Reef, last: str, report: Reporter, first: str | None = None
               ) -> dict[str, Result]:
-    """Run the reef through the stages of ``planned(reef, last, first)``, in order."""
-    return {name: run_stage(name, stage_args(reef, name), report)
-            for name in planned(reef, last, first)}
+    """Run the reef through the stages of ``planned(reef, last, first)``, in order (with
+    ``reef.views``, the views chosen before decode)."""
+    out = {}
+    for name in planned(reef, last, first):
+        if name == "decode" and reef.views:
+            from reefcli.render.views import ensure_simulated_views
+
+            ensure_simulated_views(Path(reef.work))
+        out[name] = run_stage(name, stage_args(reef, name), report)
+    return out
 
 
 def motion_source(baked, position, yaw_deg: float, radius: float | None = None):

@@ -110,3 +110,25 @@ def test_the_estimate_ranks_views_as_the_id_pass_does(gl_ctx, small_baked_reef):
     assert gl_ctx.error == "GL_NO_ERROR"
     assert np.argsort(estimated).tolist() == np.argsort(rendered).tolist()
     assert max(rendered) > 2 * min(rendered)
+
+
+def test_the_python_api_chooses_the_views_before_decode(simulated_reef, tmp_path):
+    """reefcli.pipeline with ``views``: the paper's views are chosen on the simulated reef,
+    and decode gives the individuals near them meshes of their own, as `reefcli build`
+    does."""
+    from reefcli.formats.manifest import Workspace
+    from reefcli.formats.views import read_views
+    from reefcli.pipeline import Reef, run_until
+    from reefcli.report import Reporter
+    from tests.conftest import copy_workspace
+
+    work = copy_workspace(simulated_reef, tmp_path / "reef")
+    assert not read_views(work)
+    run_until(Reef(work=work, variants=6, jobs=2, views=True, unique_within_m=4.0), "decode",
+              Reporter(quiet=True), first="decode")
+    views = read_views(work)
+    entry = Workspace(work).require("decode")
+    assert sorted(entry["parameters"]["views"]) == sorted(
+        v["position"][:2] for v in views.values())
+    assert entry["parameters"]["unique_within_m"] == 4.0
+    assert entry["stats"]["near_views"] > 0

@@ -30,7 +30,6 @@ MOVE_M = 3.0  # the camera at rest this far from the last decode's centre decode
 MAX_AT_ONCE = 1500  # individuals per decode, the nearest first
 WORKERS = 2  # decoding processes (fewer on a machine with fewer cores)
 CHUNK = 16  # individuals a worker decodes at a time
-DEFAULT_WITHIN_M = 15.0  # as decode's --unique-within, when the workspace records none
 
 
 def sharing_near(reef, eye, within_m: float) -> dict[str, np.ndarray]:
@@ -163,13 +162,14 @@ class NearEye:
     def __init__(self, work: Path, species_dir: Path | None, grammars_dir: Path | None,
                  within_m: float | None = None):
         from reefcli.data import data_dir
+        from reefcli.decode.args import UNIQUE_WITHIN_M
         from reefcli.formats.manifest import Workspace
 
         ws = Workspace(work)
         decode = ws.manifest().get("stages", {}).get("decode") or {}
         recorded = (decode.get("parameters") or {}).get("unique_within_m")
         self.within_m = float(within_m if within_m is not None else
-                              recorded if recorded else DEFAULT_WITHIN_M)
+                              recorded if recorded is not None else UNIQUE_WITHIN_M)
         self.species_dir = str(ws.path("inputs", "species") if species_dir is None
                                else species_dir)
         self.grammars_dir = str(grammars_dir or data_dir("grammars"))
