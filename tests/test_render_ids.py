@@ -8,6 +8,7 @@ The reef: conftest's small baked reef (a 16 m crop of the bundled reef, 40 indiv
 from __future__ import annotations
 
 import json
+import math
 
 import numpy as np
 import pytest
@@ -122,14 +123,56 @@ def test_ids_errors(small_baked_reef, tmp_path, monkeypatch, extra, message):
     assert message in " ".join(result.output.split())
 
 
-def test_ids_of_a_tiled_workspace_are_refused(serial_build, tmp_path):
-    from typer.testing import CliRunner
+def test_ids_of_a_tiled_workspace_name_the_tile(serial_build, tmp_path):
+    """`render --ids` of a tiled reef: a known individual of the east tile at the middle
+    pixel, its species in the reef's legend, its row of that tile's population and the tile
+    in the third channel; a camera over the border sees both tiles' individuals."""
+    from reefcli.io.exr import read_exr
+    from reefcli.render.tiles import TileIndex
+    from tests.conftest import run_cli
+    from tests.test_tiled_render import _subject
 
-    from reefcli.cli.app import app
+    index = TileIndex.of_workspace(serial_build)
+    tile, row, ident, (x, y, r), _camera = _subject(index)
+    back, up = 2.0 * r + 0.5, 2.0 * r + 1.0  # the middle ray at the colony's lower half
+    pitch = -math.degrees(math.atan2(up - 0.4 * r, back))
+    aim = f"{x},{y - back},{index.seabed_z(x, y) + up},90,{pitch:.3f},40"
+    run_cli("render", serial_build, "--camera", aim, "--size", "160x90", "--out",
+            tmp_path / "f.png", "--ids", tmp_path / "i.exr", "--stats", tmp_path / "s.json")
+    channels = read_exr(tmp_path / "i.exr").channels
+    legend = json.loads((tmp_path / "i.json").read_text())
+    k = int(channels["tile"][45, 80])
+    assert legend["tiles"][str(k)] == tile.name
+    assert int(channels["individual"][45, 80]) == row
+    assert legend["ids"][f"{k}/{row}"] == ident
+    from reefcli.formats.population import read_population
 
-    result = CliRunner().invoke(app, ["render", str(serial_build), "--out",
-                                      str(tmp_path / "f.png"), "--ids",
-                                      str(tmp_path / "i.exr")])
-    assert result.exit_code == 2
-    assert "is a tiled workspace, whose individuals are numbered tile by tile" in " ".join(
-        result.output.split())
+    pop, species_ids, _z = read_population(tile.folder / "population.npz")
+    sid = species_ids[int(pop.species[row])]
+    assert legend["species"][str(int(channels["species"][45, 80]))] == sid
+    assert sorted(legend["species"].values()) == sorted(index.species)
+    # Across the border (x = 256 m): the largest colony of each tile near it, both in view
+    # from a camera standing back from the midpoint between them.
+    west = read_population(index.named("t000_000").folder / "population.npz").pop
+    east = read_population(tile.folder / "population.npz").pop
+    w = int(np.argmax(np.where(west.x > 196.0, west.radius, 0.0)))
+    e = int(np.argmax(np.where(east.x < 60.0, east.radius, 0.0)))
+    a, b = np.array([west.x[w], west.y[w]]), np.array([east.x[e] + 256.0, east.y[e]])
+    mid, gap = (a + b) / 2, float(np.linalg.norm(b - a))
+    normal = np.array([-(b - a)[1], (b - a)[0]]) / gap
+    eye = mid + 0.6 * gap * normal
+    if not 0 < eye[1] < 256:
+        eye = mid - 0.6 * gap * normal
+    look = mid - eye
+    yaw = math.degrees(math.atan2(look[1], look[0]))
+    z = index.seabed_z(*eye) + 4.0
+    pitch = -math.degrees(math.atan2(z - index.seabed_z(*mid), float(np.linalg.norm(look))))
+    run_cli("render", serial_build, "--camera", f"{eye[0]},{eye[1]},{min(z, -0.3)},{yaw},"
+            f"{pitch},70", "--size", "480x270", "--out", tmp_path / "b.png", "--ids",
+            tmp_path / "b.exr")
+    channels = read_exr(tmp_path / "b.exr").channels
+    shown = channels["individual"] >= 0
+    assert set(np.unique(channels["tile"][shown]).tolist()) == {0.0, 1.0}
+    assert (channels["tile"][~shown] == -1).all()
+    stats = json.loads((tmp_path / "s.json").read_text())
+    assert stats["ids"]["individuals_seen"] >= 1 and stats["ids"]["cover"] > 0

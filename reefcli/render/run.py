@@ -151,10 +151,6 @@ def run(args: RenderArgs, report: Reporter) -> Result:
     width, height = parse_size(args.size)
     t0 = time.perf_counter()
     index = TileIndex.of_workspace(args.work)
-    if index is not None and args.ids is not None:
-        raise ReefError(f"--ids {args.ids}: {args.work} is a tiled workspace, whose "
-                        f"individuals are numbered tile by tile; render the ID pass of a "
-                        f"tile's workspace, {args.work}/tiles/<tile>")
     reef = load_reef(args.work) if index is None else None
     look = Look(lod_colors=args.lod_colors, wireframe=args.wireframe, shadows=args.shadows,
                 contact=args.contact)
@@ -185,7 +181,8 @@ def run(args: RenderArgs, report: Reporter) -> Result:
                 images.append(frame.image)
                 advance(f"t = {when:.2f} s")
         gpu_bytes = renderer.gpu_bytes()
-        id_stats = _ids(args, renderer, camera, look) if args.ids is not None else None
+        id_stats = None if args.ids is None else _ids(args, renderer, camera, look,
+                                                       tiled=index is not None)
     outputs = _write(args, images)
     motion = None if source is None else {
         "control_points": source.layout.n_points, "fish": len(source.layout.fish_individual),
@@ -202,13 +199,19 @@ def run(args: RenderArgs, report: Reporter) -> Result:
                   summary)
 
 
-def _ids(args: RenderArgs, renderer, camera, look) -> dict:
+def _ids(args: RenderArgs, renderer, camera, look, tiled: bool) -> dict:
     """The ID pass written, and what it shows (reefcli/render/ids.py, ids_figures)."""
     from reefcli.render.ids import ids_figures, render_ids, write_ids
 
     t = time.perf_counter()
-    ids = render_ids(renderer, camera, look, args.time)
-    legend = write_ids(args.ids, ids, renderer.reef)
+    if tiled:  # renderer: a TiledView
+        from reefcli.render.tiled_ids import render_tiled_ids
+
+        ids = render_tiled_ids(renderer, camera, look, args.time)
+        legend = write_ids(args.ids, ids, None)
+    else:
+        ids = render_ids(renderer, camera, look, args.time)
+        legend = write_ids(args.ids, ids, renderer.reef)
     return {"file": str(args.ids), "legend": str(legend), **ids_figures(ids),
             "seconds": time.perf_counter() - t}
 
