@@ -125,6 +125,17 @@ def test_render_command_on_a_tiled_workspace(serial_build, index, tmp_path):
         x, y, _z = views[name]["position"]
         x0, y0, x1, y1 = busiest.box
         assert x0 - 6 <= x <= x1 + 6 and y0 - 6 <= y <= y1 + 6, (name, x, y, busiest.box)
+    # They are the views that tile's decode gave the individuals near them meshes of their
+    # own for, moved into the reef's frame.
+    own = json.loads((busiest.folder / "views.json").read_text())["views"]
+    for name in ("seabed-1", "seabed-2", "clownfish", "floating"):
+        x, y, z = own[name]["position"]
+        assert views[name]["position"] == [round(x + busiest.box[0], 3),
+                                           round(y + busiest.box[1], 3), z]
+    decode = json.loads((busiest.folder / "manifest.json").read_text())["stages"]["decode"]
+    assert decode["stats"]["near_views"] > 0
+    assert sorted(decode["parameters"]["views"]) == sorted(v["position"][:2]
+                                                           for v in own.values())
     stats = json.loads((tmp_path / "s.json").read_text())
     assert stats["tiles"]["total"] == 2 and 1 <= len(stats["tiles"]["drawn"]) <= 2
     run_cli("render", work, "--camera", "40,128,-3,180,-20", "--size", "160x90", "--out",

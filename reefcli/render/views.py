@@ -110,13 +110,17 @@ def ensure_tiled_views(work: Path, index, require: str | None = None) -> dict[st
 
 
 def tiled_default_views(index) -> dict[str, dict]:
-    from reefcli.render.scene import load_reef
-
+    """The paper's views of the most populous tile, as that tile's build chose them before
+    its decode (so the individuals near them have meshes of their own), moved into the
+    reef's frame."""
     tile = max(index.tiles, key=lambda t: (t.individuals, t.name))
-    views = default_views(load_reef(tile.folder))
-    for view in views.values():
-        x, y, z = view["position"]
-        view["position"] = [round(x + tile.box[0], 3), round(y + tile.box[1], 3), z]
+    views = {}
+    for name, view in ensure_simulated_views(tile.folder).items():
+        if name in PAPER_VIEWS:
+            x, y, z = view["position"]
+            views[name] = {**{k: v for k, v in view.items() if k != "auto"},
+                           "position": [round(x + tile.box[0], 3), round(y + tile.box[1], 3),
+                                        z]}
     return views
 
 
