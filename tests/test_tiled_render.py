@@ -182,3 +182,31 @@ def test_preview_picks_in_the_reef_frame(serial_build, index, x_display, tmp_pat
     assert pick["hit"] == "individual" and pick["tile"] == tile.name, pick
     assert pick["id"] == ident
     assert abs(pick["position"][0] - x) < 3 * r + 0.5 and abs(pick["position"][1] - y) < 3 * r + 0.5
+
+
+def test_preview_gives_the_tile_under_the_camera_own_meshes(serial_build, index, x_display,
+                                                            tmp_path):
+    """Resting over a tile, the preview decodes that tile's individuals near the camera
+    that share a mesh (reefcli/preview/near.py), in the tile's frame."""
+    from reefcli.preview.near import sharing_near
+    from reefcli.render.scene import load_reef
+    from tests.test_preview_window import preview
+
+    tile, _i, _ident, _xyr, camera = _subject(index)
+    local = tile_camera(camera, tile).position
+    expected = sum(len(v) for v in sharing_near(load_reef(tile.folder), local, 40.0).values())
+    assert expected > 0
+    work = tmp_path / "reef"
+    import shutil
+
+    shutil.copytree(serial_build, work)
+    views = {"subject": {"position": list(camera.position), "yaw": camera.yaw,
+                         "pitch": camera.pitch, "fov": camera.fov}}
+    (work / "views.json").write_text(json.dumps({"population_sha256": None,
+                                                 "views": views}))
+    script = "0 view subject\n0 key space\n20 stats near.json\n20 quit\n"
+    preview(work, x_display, script, tmp_path, "--unique-within", "40")
+    data = json.loads((tmp_path / "near.json").read_text())
+    assert data["own_meshes"] == {"within_m": 40.0, "decoded": expected, "decoding": False,
+                                  "error": None}
+    assert data["tiles"]["drawn"] == ["t000_001"] and data["errors"] == {}

@@ -68,7 +68,7 @@ def hud_lines(numbers: dict) -> list[tuple[str, str]]:
     ]
     lines.append(_dynamics_line(n.get("dynamics")))
     own = n.get("own_meshes")
-    if own and own["within_m"] > 0:
+    if own and own["within_m"]:
         lines.append((f"own meshes within {own['within_m']:.0f} m: {own['decoded']:,}"
                       + ("  (decoding)" if own["decoding"] else ""), "text"))
         if own["error"]:

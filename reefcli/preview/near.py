@@ -10,7 +10,7 @@ species' arrays (reefcli/formats/decoded.py), the individuals pointed at them at
 the batches and tip instances made again as bake makes them. The workspace's files are not
 touched. A representative keeps its variant: its mesh is its own already.
 
-    near = NearEye(work, reef)
+    near = NearEye()                                    # or NearEye(within_m=5.0)
     near.update(session.reef, camera.position, moving)  # starts a decode when at rest
     patched = near.take(session.reef, geometry_cache)   # a ReefData, or None
 """
@@ -156,51 +156,66 @@ def _margins(reef, species: list[str]) -> dict[str, float]:
 
 
 class NearEye:
-    """The preview's own-mesh decode: one worker at a time, started when the camera rests
-    MOVE_M or more from where the last one was, for up to MAX_AT_ONCE individuals."""
+    """The preview's own-mesh decode: one at a time, started when the camera rests MOVE_M
+    or more from where the last one was, for up to MAX_AT_ONCE individuals. Each reef (the
+    workspace's, or a tile's) decodes with the species files and grammars its own decode
+    read, within ``within_m`` (None: the distance its decode used)."""
 
-    def __init__(self, work: Path, species_dir: Path | None, grammars_dir: Path | None,
-                 within_m: float | None = None):
-        from reefcli.data import data_dir
-        from reefcli.decode.args import UNIQUE_WITHIN_M
-        from reefcli.formats.manifest import Workspace
-
-        ws = Workspace(work)
-        decode = ws.manifest().get("stages", {}).get("decode") or {}
-        recorded = (decode.get("parameters") or {}).get("unique_within_m")
-        self.within_m = float(within_m if within_m is not None else
-                              recorded if recorded is not None else UNIQUE_WITHIN_M)
-        self.species_dir = str(ws.path("inputs", "species") if species_dir is None
-                               else species_dir)
-        self.grammars_dir = str(grammars_dir or data_dir("grammars"))
-        self.centre: tuple[float, float] | None = None
+    def __init__(self, within_m: float | None = None):
+        self.override = within_m
+        self.within_m = within_m  # of the reef last looked at, for the HUD
+        self.centres: dict[int, tuple[float, float]] = {}  # id(reef) -> its last centre
         self.pending: tuple | None = None  # (reef it was for, chosen, async result)
         self.decoded = 0  # own meshes made in this session
         self.error: str | None = None
         self._pool = None
         self._patch: _Patch | None = None
+        self._settings: dict[str, tuple[float, str, str]] = {}
 
     @property
     def busy(self) -> bool:
         return self.pending is not None
 
+    def settings(self, reef) -> tuple[float, str, str]:
+        """(within_m, species folder, grammar folder) for the workspace ``reef`` came from:
+        its decode's distance and the files that decode read."""
+        key = str(reef.source)
+        if key not in self._settings:
+            from reefcli.data import data_dir
+            from reefcli.decode.args import UNIQUE_WITHIN_M
+
+            ws = reef.baked.ws
+            decode = ws.manifest().get("stages", {}).get("decode") or {}
+            recorded = (decode.get("parameters") or {}).get("unique_within_m")
+            within = (self.override if self.override is not None else
+                      recorded if recorded is not None else UNIQUE_WITHIN_M)
+            grammars = [Path(r["path"]) for r in
+                        ((decode.get("inputs") or {}).get("grammars") or {}).values()]
+            folder = grammars[0].parent if grammars else data_dir("grammars")
+            self._settings[key] = (float(within), str(ws.path("inputs", "species")),
+                                   str(folder))
+        return self._settings[key]
+
     def update(self, reef, eye, moving: bool) -> bool:
-        """Start a decode when the camera rests MOVE_M or more from the last centre and
-        individuals near it share a mesh; True when one was started."""
-        if self.within_m <= 0 or moving or self.pending is not None or reef is None:
+        """Start a decode when the camera (``eye`` in the reef's frame) rests MOVE_M or more
+        from the reef's last centre and individuals near it share a mesh; True when one
+        was started."""
+        if moving or self.pending is not None or reef is None:
             return False
-        if self.centre is not None and math.dist(self.centre, eye[:2]) < MOVE_M:
+        within, species_dir, grammars_dir = self.settings(reef)
+        self.within_m = within
+        centre = self.centres.get(id(reef))
+        if within <= 0 or (centre is not None and math.dist(centre, eye[:2]) < MOVE_M):
             return False
-        self.centre = (float(eye[0]), float(eye[1]))
-        chosen = sharing_near(reef, eye, self.within_m)
-        chosen = _nearest(reef, chosen, eye, MAX_AT_ONCE)
+        self.centres[id(reef)] = (float(eye[0]), float(eye[1]))
+        chosen = _nearest(reef, sharing_near(reef, eye, within), eye, MAX_AT_ONCE)
         if not chosen:
             return False
         if self._pool is None:
             workers = max(1, min(WORKERS, os.cpu_count() or 1))
             self._pool = multiprocessing.get_context("spawn").Pool(workers)
         job = self._pool.starmap_async(
-            decode_chunk, [(self.species_dir, self.grammars_dir, int(reef.seed), sid, part)
+            decode_chunk, [(species_dir, grammars_dir, int(reef.seed), sid, part)
                            for sid, part in chunks(requests(reef, chosen))])
         self.pending = (reef, chosen, job)
         return True
@@ -213,8 +228,9 @@ class NearEye:
         if self.pending is None:
             return None
         for_reef, chosen, job = self.pending
-        if for_reef is not reef:
-            self.pending, self.centre = None, None  # replaced: look again where it is
+        if for_reef is not reef:  # replaced (a rebuild), or another tile: look again later
+            self.pending = None
+            self.centres.pop(id(for_reef), None)
             return None
         if self._patch is None:
             if not job.ready():
@@ -229,6 +245,9 @@ class NearEye:
             return None
         patched, self._patch, self.pending = self._patch.reef, None, None
         self.decoded += sum(len(v) for v in chosen.values())
+        centre = self.centres.pop(id(reef), None)
+        if centre is not None:
+            self.centres[id(patched)] = centre
         return patched
 
     def close(self) -> None:

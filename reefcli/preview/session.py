@@ -63,12 +63,10 @@ class Session:
                             f"{self.work / 'views.json'} (it has {', '.join(self.views)})")
         self.rig = SwimRig.from_view(self.views[self.view_name], self.bed, self.extent)
         self.overlay = Overlay(self.ctx)
-        self.near = None  # own meshes near the camera (reefcli/preview/near.py)
-        if self.tiles is None:
-            from reefcli.preview.near import NearEye
+        from reefcli.preview.near import NearEye
 
-            self.near = NearEye(self.work, *commands.input_folders(self),
-                                getattr(args, "unique_within_m", None))
+        # own meshes near the camera (reefcli/preview/near.py)
+        self.near = NearEye(getattr(args, "unique_within_m", None))
         self.watcher = None
         if args.watch:
             from reefcli.preview.live import Watcher
@@ -279,7 +277,13 @@ class Session:
     def own_meshes_near(self, moving: bool) -> None:
         """Start a decode of the meshes near the camera when it rests (reefcli/preview/
         near.py), and swap the reef for the one with them once it is ready."""
-        if self.near is None:
+        if self.tiles is not None:  # the tile the camera is over, in its frame
+            tile, r, local = self.renderer.home_tile(self.rig.camera(16, 9, self.far))
+            patched = self.near.take(r.reef, self.renderer.tile_cache(tile.name))
+            if patched is not None:
+                self.renderer.swap_reef(tile.name, patched)
+                r = self.renderer.renderer(tile)
+            self.near.update(r.reef, local.position, moving)
             return
         patched = self.near.take(self.reef, self.geometry_cache)
         if patched is not None:
@@ -288,8 +292,7 @@ class Session:
         self.near.update(self.reef, self.rig.position, moving)
 
     def close(self) -> None:
-        if self.near is not None:
-            self.near.close()
+        self.near.close()
         self.motion.close()
         if self.watcher is not None:
             self.watcher.close()

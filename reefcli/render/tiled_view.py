@@ -59,15 +59,39 @@ class TiledView:
             self.loaded.move_to_end(tile.name)
             return self.loaded[tile.name]
         from reefcli.errors import ReefError
-        from reefcli.render.frame import Renderer
         from reefcli.render.geometry_store import GeometryStore
         from reefcli.render.scene import load_reef
-        from reefcli.render.terrain import Terrain
 
         if not (tile.folder / "bake" / "batches.npz").is_file():
             raise ReefError(f"{tile.folder}: tile {tile.name} is not baked; run `reefcli "
                             f"build` again to finish the tiled workspace")
-        reef = load_reef(tile.folder)
+        renderer = self._renderer(tile, load_reef(tile.folder),
+                                  GeometryStore.of_workspace(tile.folder))
+        self.loaded[tile.name] = renderer
+        self.loads += 1
+        while len(self.loaded) > self.keep:
+            name, old = self.loaded.popitem(last=False)
+            if name == self.home:
+                self.home = None
+            old.release()
+        return renderer
+
+    def swap_reef(self, name: str, reef) -> None:
+        """Draw the loaded tile ``name`` from ``reef`` instead (the preview's own meshes near
+        the camera: reefcli/preview/near.py); its geometry stays out of the tile's cache on
+        disk. A tile no longer loaded is left alone."""
+        if name not in self.loaded:
+            return
+        old = self.loaded[name]
+        self.loaded[name] = self._renderer(self.index.named(name), reef, None)
+        if self.home == name:
+            self.home = None  # its motion was the old reef's
+        old.release()
+
+    def _renderer(self, tile: TileInfo, reef, store):
+        from reefcli.render.frame import Renderer
+        from reefcli.render.terrain import Terrain
+
         depth, corner, rows, cols = self.index.seabed_crop(tile)
         shear = None
         if reef.shear is not None:  # the tile's own cells, its edge repeated in the margin
@@ -77,20 +101,15 @@ class TiledView:
         seabed = Terrain(self.ctx, depth, reef.pixel_size, corner_cells=corner,
                          patch_rows=rows, patch_cols=cols, shear=shear,
                          wave_dir=reef.wave_dir)
-        cache = None
-        if self.geometry_cache is not None:
-            cache = self.geometry_cache.setdefault(tile.name, {})
-        renderer = Renderer(self.ctx, reef, geometry_cache=cache,
-                            geometry_store=GeometryStore.of_workspace(tile.folder),
-                            seabed=seabed, **self.options)
-        self.loaded[tile.name] = renderer
-        self.loads += 1
-        while len(self.loaded) > self.keep:
-            name, old = self.loaded.popitem(last=False)
-            if name == self.home:
-                self.home = None
-            old.release()
-        return renderer
+        return Renderer(self.ctx, reef, geometry_cache=self.tile_cache(tile.name),
+                        geometry_store=store,
+                        seabed=seabed, **self.options)
+
+    def tile_cache(self, name: str) -> dict | None:
+        """The in-memory geometry cache of tile ``name`` (None without one)."""
+        if self.geometry_cache is None:
+            return None
+        return self.geometry_cache.setdefault(name, {})
 
     def home_tile(self, camera: Camera) -> tuple[TileInfo, object, Camera]:
         """The tile under the camera, its renderer and the camera in its frame: what the
