@@ -62,7 +62,8 @@ class PlainSpecies:
         self.ibo = ctx.buffer(tris.tobytes() or bytes(12))
         self.vao = ctx.vertex_array(
             program, [(self.vbo, "3f 3f 2f 1f", "in_pos", "in_normal", "in_uv", "in_height"),
-                      (draw.buffers.inst, "4f 1f/i", "in_inst", "in_yaw")],
+                      (draw.buffers.inst, "4f 1f/i", "in_inst", "in_yaw"),
+                      (draw.buffers.tint, "3f/i", "in_tint")],
             index_buffer=self.ibo, index_element_size=4)
         # Map each tessellated command (first patch index) to the variant's plain range.
         cmds = geom.commands.astype(np.int64).copy()
@@ -117,8 +118,15 @@ class PlainReef:
         """Renderer.draw_base's stand-in: every batch as expanded plain triangles."""
         import moderngl
 
+        from reefcli.render.base_pass import BED_UNIT
+
         instances = triangles = 0
         set_uniforms(self.program, u_level=float(self.level))
+        bed = self.renderer.base_pass.bed
+        if bed is not None:  # the substrate's mats follow the seabed, as in base.glsl
+            bed.texture.use(BED_UNIT)
+            set_uniforms(self.program, u_bed=BED_UNIT, u_bed_size=bed.size_m,
+                         u_bed_corner=bed.corner_m, u_bed_step=bed.pixel_size)
         for plain in self.species:
             sp = plain.draw_src
             mine = batches[self.renderer.batch_species[batches]
