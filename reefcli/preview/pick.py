@@ -155,20 +155,40 @@ class TiledPicker:
         self._pickers: dict[str, tuple[object, Picker]] = {}  # tile -> (renderer, picker)
 
     def pick(self, camera: Camera, depth: np.ndarray, xy: tuple[float, float],
-             window: tuple[int, int], shown: np.ndarray | None = None) -> dict:
-        """``shown``: a bool per species of the reef (the tile index's order)."""
+             window: tuple[int, int], shown: np.ndarray | None = None, ids=None) -> dict:
+        """``shown``: a bool per species of the reef (the tile index's order). ``ids``: the
+        frame's tiled ID pass (reefcli/render/tiled_ids.py), which names the tile and the
+        individual at the pixel exactly; without it the tile is the one under the point
+        and the individual is found by its posed box."""
         point = Picker.world_point(camera, depth, xy, window)
         out = {"pixel": [float(xy[0]), float(xy[1])]}
         if point is None:
             return {**out, "hit": "water"}
+        who = -1
         tile = self.view.index.at(float(point[0]), float(point[1]))
+        if ids is not None:
+            h, w = ids.individual.shape
+            col = int(np.clip(np.floor(xy[0] * w / window[0]), 0, w - 1))
+            row = int(np.clip(np.floor(xy[1] * h / window[1]), 0, h - 1))
+            who = int(ids.individual[row, col])
+            if who >= 0:
+                tile = self.view.index.named(ids.tiles[int(ids.tile[row, col])])
+        renderer, picker = self._picker(tile)
+        if ids is None:
+            mask = None if shown is None else self.view.species_mask(renderer, shown)
+            hit = picker.pick_point(tile.local(point), mask, out)
+        else:
+            out["environment"] = picker.environment_at(*tile.local(point)[:2])
+            hit = picker.describe(who, out) if who >= 0 else {**out, "hit": "seabed"}
+        hit["position"] = [round(float(v), 4) for v in point]
+        return {**hit, "tile": tile.name}
+
+    def _picker(self, tile) -> tuple[object, Picker]:
+        """The tile's renderer as loaded now, and a Picker over it."""
         renderer = self.view.renderer(tile)
         known = self._pickers.get(tile.name)
         if known is None or known[0] is not renderer:
-            known = (renderer, Picker(renderer.reef, renderer.base_pass.species,
-                                      tile.folder / "environment.exr"))
-            self._pickers[tile.name] = known
-        mask = None if shown is None else self.view.species_mask(renderer, shown)
-        hit = known[1].pick_point(tile.local(point), mask, out)
-        hit["position"] = [round(float(v), 4) for v in point]
-        return {**hit, "tile": tile.name}
+            known = self._pickers[tile.name] = (
+                renderer, Picker(renderer.reef, renderer.base_pass.species,
+                                 tile.folder / "environment.exr"))
+        return known

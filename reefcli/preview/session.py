@@ -238,13 +238,16 @@ class Session:
         depth = self.renderer.frame_targets(size).depth.read()
         depth = np.frombuffer(depth, np.float32).reshape(size[1], size[0])[::-1]
         ids = None
-        if self.tiles is None and not self.toggles.base_only:
+        if not self.toggles.base_only:
             from reefcli.render.ids import render_ids
 
-            ids = render_ids(self.renderer, self.last_camera,
-                             look_for(self.toggles, self.last_moving), self.clock,
-                             species=self.filter.mask(), tips=self.toggles.tips,
-                             terrain=self.toggles.terrain)
+            draw = render_ids
+            if self.tiles is not None:
+                from reefcli.render.tiled_ids import render_tiled_ids as draw
+            ids = draw(self.renderer, self.last_camera,
+                       look_for(self.toggles, self.last_moving), self.clock,
+                       species=self.filter.mask(), tips=self.toggles.tips,
+                       terrain=self.toggles.terrain)
             self.ctx.screen.use()  # the ID pass bound its own target
         extra = {} if ids is None else {"ids": ids}
         self.last_pick = self.picker.pick(self.last_camera, depth, xy, self.window.size,

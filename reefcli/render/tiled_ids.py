@@ -23,11 +23,13 @@ from reefcli.render.tiled_view import TiledView, tile_camera
 
 
 def render_tiled_ids(view: TiledView, camera: Camera, look: Look | None = None,
-                     t: float = 0.0) -> IdImage:
+                     t: float = 0.0, species: np.ndarray | None = None, tips: bool = True,
+                     terrain: bool = True) -> IdImage:
+    """``species``: a bool per the reef's species (``view.index.species``), shown only."""
     look = look or Look()
     legend = list(view.index.species)
     size = (camera.height, camera.width)
-    species = np.full(size, OPEN_WATER, np.int32)
+    shows = np.full(size, OPEN_WATER, np.int32)
     individual = np.full(size, NOBODY, np.int64)
     tile_of = np.full(size, -1, np.int32)
     near = view.index.near(camera)
@@ -37,14 +39,16 @@ def render_tiled_ids(view: TiledView, camera: Camera, look: Look | None = None,
         for k, tile in enumerate(near):
             r = view.renderer(tile)
             target.bind()
-            draw_ids(r, tile_camera(camera, tile), replace(look, origin=tile.corner), t)
+            mask = None if species is None else view.species_mask(r, species)
+            draw_ids(r, tile_camera(camera, tile), replace(look, origin=tile.corner), t, mask,
+                     tips, terrain)
             depth = target.read_depth()
             won = depth < nearest
             nearest = np.where(won, depth, nearest)
             data = target.read()
             local = np.rint(data[..., 0][won]).astype(np.int64)
             to_reef = np.array([legend.index(s) for s in r.reef.species_ids], np.int64)
-            species[won] = np.where(local >= 0, to_reef[np.maximum(local, 0)], local)
+            shows[won] = np.where(local >= 0, to_reef[np.maximum(local, 0)], local)
             rows = np.rint(data[..., 1][won]).astype(np.int64)
             individual[won] = rows
             tile_of[won] = np.where(rows >= 0, k, -1)
@@ -53,5 +57,5 @@ def render_tiled_ids(view: TiledView, camera: Camera, look: Look | None = None,
     shown = individual >= 0
     pairs = np.unique(np.stack([tile_of[shown], individual[shown]], 1), axis=0)
     kept = {(int(k), int(row)): ids[(int(k), int(row))] for k, row in pairs.tolist()}
-    return IdImage(species, individual, legend, tile=tile_of,
+    return IdImage(shows, individual, legend, tile=tile_of,
                    tiles=[tile.name for tile in near], population_ids=kept)
