@@ -31,8 +31,8 @@ WINDOW_MIN_M = 32.0
 WINDOW_MIN_CELLS = 4
 WINDOWS = (4, 64)  # fewest and most windows
 # Peak memory of a whole build (measured, docs/model.md#memory):
-BASE_BYTES = 700 * 2**20  # the interpreter and the libraries of every stage (USD, GL, ...)
-BYTES_PER_CELL = 600  # environment maps, growth factors, the seabed's textures and meshes
+BASE_BYTES = 750 * 2**20  # the interpreter and the libraries of every stage (USD, GL, ...)
+BYTES_PER_CELL = 1150  # environment maps, growth factors, the seabed's textures and meshes
 BYTES_PER_INDIVIDUAL = 1500  # the population, its decoded variant, tips, batches, prims
 
 
