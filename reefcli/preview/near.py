@@ -1,7 +1,7 @@
 """Meshes of their own near the preview's camera. Decode gives the individuals near the named
 views their own meshes (`decode --unique-within`); everywhere else an individual shares its
 variant with the others of its size group. Wherever the camera comes to rest, the preview
-decodes, in a worker process, the individuals within the same distance that share a mesh,
+decodes, in two worker processes, the individuals within the same distance that share a mesh,
 each from its own seed (the mesh `decode --unique` gives it), and swaps them in: no two
 individuals near the eye share a mesh.
 
@@ -180,6 +180,8 @@ class NearEye:
         """(within_m, species folder, grammar folder) for the workspace ``reef`` came from:
         its decode's distance and the files that decode read."""
         key = str(reef.source)
+        if reef.baked is None or reef.source is None:  # a reef put together in code
+            return 0.0, "", ""
         if key not in self._settings:
             from reefcli.data import data_dir
             from reefcli.decode.args import UNIQUE_WITHIN_M
