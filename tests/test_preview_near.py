@@ -65,7 +65,9 @@ def test_own_meshes_near_the_eye_are_decode_uniques(reefs):
     assert sum(len(v) for v in chosen.values()) > 5
     assert all(np.isin(v, close).all() for v in chosen.values())
     folders = (str(reefs[0] / "inputs" / "species"), str(data_dir("grammars")))
-    done = [near.decode_chunk(*folders, shared.seed, sid, part)
+    from reefcli.decode.run import decode_individuals
+
+    done = [decode_individuals(*folders, shared.seed, sid, part)
             for sid, part in near.chunks(near.requests(shared, chosen), 3)]
     packed = near.pack(done, list(shared.baked.tip_kinds))
     patched = near.with_own_meshes(shared, chosen, packed)

@@ -20,7 +20,10 @@ def flat_reef(discs, depth_m: float = 10.0, size: int = 40, pixel: float = 1.0):
     species = [SimpleNamespace(id=name, ecology=SimpleNamespace(layer=layer))
                for name, layer in (("coral", "benthic"), ("turf", "substrate"),
                                    ("fish", "mobile"))]
-    return SimpleNamespace(
+    from reefcli.render.scene import ReefData
+
+    return ReefData(
+        decoded={}, species=[], batches={}, z=np.full(len(x), -depth_m),
         pop=SimpleNamespace(x=x, y=y, radius=r, species=k.astype(np.int64)),
         depth=np.full((size, size), depth_m, np.float32), pixel_size=pixel,
         species_ids=[s.id for s in species], baked=SimpleNamespace(species=species))

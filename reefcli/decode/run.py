@@ -69,6 +69,22 @@ def _decode_batch(batch):
     return sid, [decode_one(_WORKER.shapes[sid], ind, _WORKER.seed) for ind in individuals]
 
 
+def decode_individuals(species_dir: str, grammars_dir: str, seed: int, sid: str,
+                       individuals: list[dict]) -> tuple[str, list]:
+    """``individuals`` (individual_of's) of ``sid``, each decoded from its own seed, with
+    this process's shapes of the folders (loaded on its first call): what the preview's
+    workers run for the meshes near its camera (reefcli/preview/near.py)."""
+    _WORKER.load(species_dir, grammars_dir)
+    _WORKER.seed = seed
+    return _decode_batch((sid, individuals))
+
+
+def individual_of(pop, i: int) -> dict:
+    """What decode_one reads of population index ``i``."""
+    return {"id": int(pop.id[i]), "radius": float(pop.radius[i]),
+            "vigor": float(pop.vigor[i]), "age": int(pop.age[i])}
+
+
 def load_shapes(species_dir: Path, grammars_dir: Path, ws: Workspace | None = None) -> dict:
     """Every species' shape; with the workspace, messages name the files the user edits."""
     from reefcli.decode.shape import load_grammars, resolve_shape
@@ -120,9 +136,7 @@ def run(args: DecodeArgs, report: Reporter) -> Result:
         sel = members[sid]
         plan = pool.plan(pop.radius[sel], pop.id[sel], variants, own[sid])
         plans[sid] = (sel, plan)
-        reps = [{"id": int(pop.id[sel[r]]), "radius": float(pop.radius[sel[r]]),
-                 "vigor": float(pop.vigor[sel[r]]), "age": int(pop.age[sel[r]])}
-                for r in plan.representatives]
+        reps = [individual_of(pop, sel[r]) for r in plan.representatives]
         counts[sid] = len(reps)
         step = 32
         batches += [(sid, reps[i:i + step]) for i in range(0, len(reps), step)]

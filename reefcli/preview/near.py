@@ -57,28 +57,10 @@ def sharing_near(reef, eye, within_m: float) -> dict[str, np.ndarray]:
 
 
 def requests(reef, chosen: dict[str, np.ndarray]) -> list[tuple[str, list[dict]]]:
-    """What the worker decodes: per species, its individuals as decode passes them."""
-    pop = reef.pop
-    return [(sid, [{"id": int(pop.id[i]), "radius": float(pop.radius[i]),
-                    "vigor": float(pop.vigor[i]), "age": int(pop.age[i])} for i in idx])
-            for sid, idx in chosen.items()]
+    """What the workers decode: per species, its individuals as decode passes them."""
+    from reefcli.decode.run import individual_of
 
-
-_SHAPES: dict = {}  # a worker's shapes, by (species folder, grammar folder)
-
-
-def decode_chunk(species_dir: str, grammars_dir: str, seed: int, sid: str,
-                 individuals: list[dict]) -> tuple[str, list]:
-    """In a worker process: each individual decoded from its own seed (decode.build)."""
-    from reefcli.decode.build import decode_one
-    from reefcli.decode.run import load_shapes
-
-    key = (species_dir, grammars_dir)
-    if key not in _SHAPES:
-        _SHAPES.clear()
-        _SHAPES[key] = load_shapes(Path(species_dir), Path(grammars_dir))
-    shape = _SHAPES[key][sid]
-    return sid, [decode_one(shape, ind, seed) for ind in individuals]
+    return [(sid, [individual_of(reef.pop, i) for i in idx]) for sid, idx in chosen.items()]
 
 
 def chunks(wanted: list[tuple[str, list[dict]]], size: int = CHUNK) -> list[tuple]:
@@ -179,9 +161,9 @@ class NearEye:
     def settings(self, reef) -> tuple[float, str, str]:
         """(within_m, species folder, grammar folder) for the workspace ``reef`` came from:
         its decode's distance and the files that decode read."""
-        key = str(reef.source)
         if reef.baked is None or reef.source is None:  # a reef put together in code
             return 0.0, "", ""
+        key = str(reef.source)
         if key not in self._settings:
             from reefcli.data import data_dir
             from reefcli.decode.args import UNIQUE_WITHIN_M
@@ -216,8 +198,10 @@ class NearEye:
         if self._pool is None:
             workers = max(1, min(WORKERS, os.cpu_count() or 1))
             self._pool = multiprocessing.get_context("spawn").Pool(workers)
+        from reefcli.decode.run import decode_individuals
+
         job = self._pool.starmap_async(
-            decode_chunk, [(species_dir, grammars_dir, int(reef.seed), sid, part)
+            decode_individuals, [(species_dir, grammars_dir, int(reef.seed), sid, part)
                            for sid, part in chunks(requests(reef, chosen))])
         self.pending = (reef, chosen, job)
         return True
@@ -270,24 +254,14 @@ class _Patch(threading.Thread):
         self.start()
 
     def run(self) -> None:
-        from reefcli.render.meshes import species_geometry
-        from reefcli.render.species_draw import geometry_key
+        from reefcli.render.species_draw import cached_geometry
 
         reef, chosen, done, cache = self.args
         patched = with_own_meshes(reef, chosen, pack(done, list(reef.baked.tip_kinds)))
         if cache is not None:
-            batch_species = np.asarray(patched.batches["species"], np.int64)
             for sid in chosen:
-                d = patched.species.index(sid)
-                members = {int(b): patched.batch_members(int(b))
-                           for b in np.flatnonzero(batch_species == d)}
-                variant, scale = patched.variant_and_scale(sid)
-                key = geometry_key(patched, sid, members, variant, scale)
-                geom = species_geometry(sid, patched.decoded[sid], members, patched.pop,
-                                        np.asarray(patched.z), variant, scale)
-                for old in [k for k in list(cache) if k[0] == sid]:
-                    cache.pop(old, None)
-                cache[key] = geom
+                members = patched.species_batches(patched.species.index(sid))
+                cached_geometry(patched, sid, members, cache)
         self.reef = patched
 
 

@@ -67,9 +67,7 @@ class Picker:
             return {**out, "hit": "water"}
         if ids is None:
             return self.pick_point(point, shown, out)
-        h, w = ids.individual.shape
-        col = int(np.clip(np.floor(xy[0] * w / window[0]), 0, w - 1))
-        row = int(np.clip(np.floor(xy[1] * h / window[1]), 0, h - 1))
+        row, col = ids_pixel(ids, xy, window)
         who = int(ids.individual[row, col])
         out["position"] = [round(float(v), 4) for v in point]
         out["environment"] = self.environment_at(point[0], point[1])
@@ -145,6 +143,14 @@ class Picker:
         return self._environment
 
 
+def ids_pixel(ids, xy: tuple[float, float], window: tuple[int, int]) -> tuple[int, int]:
+    """(row, col) of the ID pass's pixel under window pixel ``xy``."""
+    h, w = ids.individual.shape
+    col = int(np.clip(np.floor(xy[0] * w / window[0]), 0, w - 1))
+    row = int(np.clip(np.floor(xy[1] * h / window[1]), 0, h - 1))
+    return row, col
+
+
 class TiledPicker:
     """Picks in a frame of a tiled workspace (reefcli/render/tiled_view.py): the point under
     the pixel, the tile that holds it, and that tile's own Picker in the tile's frame. The
@@ -167,9 +173,7 @@ class TiledPicker:
         who = -1
         tile = self.view.index.at(float(point[0]), float(point[1]))
         if ids is not None:
-            h, w = ids.individual.shape
-            col = int(np.clip(np.floor(xy[0] * w / window[0]), 0, w - 1))
-            row = int(np.clip(np.floor(xy[1] * h / window[1]), 0, h - 1))
+            row, col = ids_pixel(ids, xy, window)
             who = int(ids.individual[row, col])
             if who >= 0:
                 tile = self.view.index.named(ids.tiles[int(ids.tile[row, col])])

@@ -22,6 +22,17 @@ PLAIN_STAGES = ("VERTEX_SHADER", "FRAGMENT_SHADER")
 BED_UNIT = 11  # the seabed's depth texture, which the substrate's mats follow (base.glsl)
 
 
+def bind_bed(bed, programs) -> None:
+    """The seabed's depth texture (a reefcli.render.terrain.Terrain; None: none) bound for
+    ``programs``, which drape the substrate's mats over it (include/drape.glsl)."""
+    if bed is None:
+        return
+    bed.texture.use(BED_UNIT)
+    for prog in programs:
+        set_uniforms(prog, u_bed=BED_UNIT, u_bed_size=bed.size_m, u_bed_corner=bed.corner_m,
+                     u_bed_step=bed.pixel_size)
+
+
 class BasePass:
     def __init__(self, ctx, reef: ReefData, geometry_cache: dict | None = None,
                  geometry_store=None):
@@ -36,10 +47,9 @@ class BasePass:
         self.programs(False, fade=True)  # compiled with the others, not in the first frame
         self.species: list[SpeciesDraw] = []
         for d, sid in enumerate(reef.species):
-            mine = np.flatnonzero(self.batch_species == d)
-            if not len(mine):
+            members = reef.species_batches(d)
+            if not members:
                 continue
-            members = {int(i): reef.batch_members(int(i)) for i in mine}
             self.species.append(SpeciesDraw(ctx, reef, sid, members, programs,
                                             geometry_cache, geometry_store))
         self.batch_edge = np.zeros(len(self.batch_species))
@@ -95,14 +105,9 @@ class BasePass:
 
         used = self.programs(False, ids=ids, depth=depth) if ids or depth else (
             *self.programs(look.wireframe), *self.programs(look.wireframe, True))
-        bed = self.bed
-        if bed is not None:
-            bed.texture.use(BED_UNIT)
+        bind_bed(self.bed, used)
         for prog in used:
             set_uniforms(prog, u_fixed_level=0.0, u_expand=1.0 if expand else 0.0, u_cull=1)
-            if bed is not None:
-                set_uniforms(prog, u_bed=BED_UNIT, u_bed_size=bed.size_m,
-                             u_bed_corner=bed.corner_m, u_bed_step=bed.pixel_size)
         self.ctx.patch_vertices = 9
         ppm = camera.projection()[1, 1] * camera.height / 2.0
         eye = camera.position

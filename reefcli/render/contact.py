@@ -42,10 +42,8 @@ class ContactOcclusion:
 
     def _discs(self, reef) -> np.ndarray:
         pop = reef.pop
-        layer = {sp.id: sp.ecology.layer for sp in (getattr(reef.baked, "species", None) or [])}
         # Colonies standing on the bed darken it; fish roam, and turf and crusts are the bed.
-        flat = np.array([layer.get(sid) in ("mobile", "substrate") for sid in reef.species_ids],
-                        bool)
+        flat = np.array([layer in ("mobile", "substrate") for layer in reef.layers()], bool)
         keep = ~flat[pop.species] if len(flat) else np.ones(len(pop.x), bool)
         return np.column_stack([pop.x[keep], pop.y[keep], pop.radius[keep]]).astype(np.float32)
 

@@ -118,15 +118,11 @@ class PlainReef:
         """Renderer.draw_base's stand-in: every batch as expanded plain triangles."""
         import moderngl
 
-        from reefcli.render.base_pass import BED_UNIT
+        from reefcli.render.base_pass import bind_bed
 
         instances = triangles = 0
         set_uniforms(self.program, u_level=float(self.level))
-        bed = self.renderer.base_pass.bed
-        if bed is not None:  # the substrate's mats follow the seabed, as in base.glsl
-            bed.texture.use(BED_UNIT)
-            set_uniforms(self.program, u_bed=BED_UNIT, u_bed_size=bed.size_m,
-                         u_bed_corner=bed.corner_m, u_bed_step=bed.pixel_size)
+        bind_bed(self.renderer.base_pass.bed, [self.program])  # mats follow the bed
         for plain in self.species:
             sp = plain.draw_src
             mine = batches[self.renderer.batch_species[batches]

@@ -99,6 +99,18 @@ class ReefData:
         off = self.batches["member_offsets"]
         return self.batches["members"][int(off[b]):int(off[b + 1])].astype(np.int64)
 
+    def species_batches(self, d: int) -> dict[int, np.ndarray]:
+        """Batch index -> its members (population indices), for the batches of species
+        ``d`` (an index into ``species``, decode.npz's order)."""
+        mine = np.flatnonzero(np.asarray(self.batches["species"], np.int64) == d)
+        return {int(b): self.batch_members(int(b)) for b in mine}
+
+    def layers(self) -> list[str]:
+        """Per species of ``species_ids``: its ``ecology.layer`` (benthic for a species
+        without a file: a reef put together in code)."""
+        by_id = {sp.id: sp for sp in (getattr(self.baked, "species", None) or [])}
+        return [by_id[s].ecology.layer if s in by_id else "benthic" for s in self.species_ids]
+
     @property
     def n_batches(self) -> int:
         return len(self.batches["species"])

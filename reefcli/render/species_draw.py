@@ -23,25 +23,10 @@ class SpeciesDraw:
         by the key of what it was built from."""
         import moderngl
 
-        variant, scale = reef.variant_and_scale(sid)
         self.sid = sid
         self.reef_arrays = reef.decoded[sid]
-        geom = key = None
-        if geometry_cache is not None or geometry_store is not None:
-            key = geometry_key(reef, sid, members_by_batch, variant, scale)
-            geom = geometry_cache.get(key) if geometry_cache is not None else None
-            if geom is None and geometry_store is not None:
-                geom = geometry_store.get(sid, key[1])
-        if geom is None:
-            geom = species_geometry(sid, reef.decoded[sid], members_by_batch, reef.pop,
-                                    np.asarray(reef.z), variant, scale)
-            if geometry_store is not None:
-                geometry_store.put(sid, key[1], geom)
-        if geometry_cache is not None and key not in geometry_cache:
-            for old in [k for k in geometry_cache if k[0] == sid]:
-                del geometry_cache[old]  # one entry per species: the latest
-            geometry_cache[key] = geom
-        self.geom = geom
+        self.geom = geom = cached_geometry(reef, sid, members_by_batch, geometry_cache,
+                                           geometry_store)
         tints = reef.tints()[geom.individual] if len(geom.individual) else None
         self.buffers = SpeciesBuffers(ctx, self.geom, *program, tints=tints)
         skin = reef.skins.get(sid)
@@ -72,8 +57,8 @@ class SpeciesDraw:
         self.roughness = look.roughness if look else 0.6
         self.swim = None  # base.glsl's u_swim while the dynamics moves this species' fish
         # turf and crusts lie on the bed and follow its relief (base.glsl, drape)
-        layer = {s.id: s.ecology.layer for s in (getattr(reef.baked, "species", None) or [])}
-        self.drape = 1.0 if layer.get(sid) == "substrate" else 0.0
+        layer = dict(zip(reef.species_ids, reef.layers(), strict=True)).get(sid)
+        self.drape = 1.0 if layer == "substrate" else 0.0
 
     @property
     def nbytes(self) -> int:
@@ -94,6 +79,30 @@ class SpeciesDraw:
         self.buffers.release()
         self.param.release()
         self.albedo.release()
+
+
+def cached_geometry(reef: ReefData, sid: str, members_by_batch: dict,
+                    geometry_cache: dict | None = None, geometry_store=None):
+    """The species' SpeciesGeometry: from ``geometry_cache`` (a dict kept between
+    renderers, one entry per species, the latest) or ``geometry_store`` (on disk) when one
+    holds it by the key of what it was built from, else built and put into both."""
+    variant, scale = reef.variant_and_scale(sid)
+    geom = key = None
+    if geometry_cache is not None or geometry_store is not None:
+        key = geometry_key(reef, sid, members_by_batch, variant, scale)
+        geom = geometry_cache.get(key) if geometry_cache is not None else None
+        if geom is None and geometry_store is not None:
+            geom = geometry_store.get(sid, key[1])
+    if geom is None:
+        geom = species_geometry(sid, reef.decoded[sid], members_by_batch, reef.pop,
+                                np.asarray(reef.z), variant, scale)
+        if geometry_store is not None:
+            geometry_store.put(sid, key[1], geom)
+    if geometry_cache is not None and key not in geometry_cache:
+        for old in [k for k in list(geometry_cache) if k[0] == sid]:
+            geometry_cache.pop(old, None)  # one entry per species: the latest
+        geometry_cache[key] = geom
+    return geom
 
 
 def geometry_key(reef: ReefData, sid: str, members_by_batch: dict, variant: np.ndarray,

@@ -95,7 +95,7 @@ class ViewEstimate:
         from reefcli.terrain.depth import seabed_depth, seabed_z
 
         pop = reef.pop
-        layers = _layers(reef)[pop.species]
+        layers = np.array(reef.layers(), dtype=object)[pop.species]
         substrate = layers == "substrate"
         radius = np.asarray(pop.radius, np.float64) * np.where(substrate, 1.0, FOOTPRINT)
         x, y = np.asarray(pop.x, np.float64), np.asarray(pop.y, np.float64)
@@ -122,12 +122,8 @@ class ViewEstimate:
         from reefcli.render.views import camera_from_view
 
         cam = camera_from_view(view, 16, 9)
-        f = cam.forward
-        s = np.cross(f, [0.0, 0.0, 1.0])
-        if np.linalg.norm(s) < 1e-9:  # straight up or down: as Camera.view turns
-            s = np.cross(f, [0.0, 1.0, 0.0])
-        s = s / np.linalg.norm(s)
-        u = np.cross(s, f)
+        basis = cam.view().astype(np.float64)  # rows: right, up, back
+        s, u, f = basis[0, :3], basis[1, :3], -basis[2, :3]
         t = math.tan(math.radians(cam.fov) / 2.0)
         gx = ((np.arange(GRID[0]) + 0.5) / GRID[0] * 2.0 - 1.0) * t * cam.aspect
         gy = (1.0 - (np.arange(GRID[1]) + 0.5) / GRID[1] * 2.0) * t
@@ -159,11 +155,3 @@ class ViewEstimate:
         effective = float(np.exp(-(share * np.log(share)).sum()))
         return {"cover": cover, "species": int((counts > 0).sum()),
                 "largest_share": float(share.max()), "score": effective * cover}
-
-
-def _layers(reef) -> np.ndarray:
-    """Per species index of the population: its ``ecology.layer`` (benthic without a
-    species file)."""
-    by_id = {sp.id: sp for sp in (getattr(reef.baked, "species", None) or [])}
-    return np.array([by_id[s].ecology.layer if s in by_id else "benthic"
-                     for s in reef.species_ids], dtype=object)
